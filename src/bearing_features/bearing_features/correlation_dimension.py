@@ -2,12 +2,14 @@
 
 The pair-distance step is the cost: 4000 vectors of length 15 give 8 million pairs.
 It is done by compiled (numba) passes over the pairs without storing them (see
-:func:`correlation_sum`), so memory is O(M + bins) and no n x n matrix is built.
+:func:`correlation_sum`), so memory is O(M + bins) and no n x n matrix is built;
+the rows of the pair triangle are shared between threads (the kernel releases the GIL).
 """
 
-from dataclasses import dataclass
-
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
 
 import numba
 import numpy as np
@@ -97,13 +99,18 @@ def _max_distance_bound(v, order, r):
 
 
 @numba.njit(cache=True, nogil=True, fastmath=_FASTMATH)
-def _pair_histogram_fine(v, theiler, inv_width, nbins):
-    """One pass: histogram of pair distances on a fine grid from 0, and the exact extremes."""
+def _pair_histogram_fine(v, theiler, inv_width, nbins, first_row=0, row_step=1):
+    """One pass: histogram of pair distances on a fine grid from 0, and the exact extremes.
+
+    Only the rows ``first_row, first_row + row_step, ...`` (pairs i < j) are counted,
+    so ``row_step`` calls with ``first_row = 0 .. row_step-1`` split the pairs into
+    nearly equal shares of the triangle.
+    """
     n, m = v.shape
     hist = np.zeros(nbins, dtype=np.int64)
     dmin = np.inf
     dmax = 0.0
-    for i in range(n):
+    for i in range(first_row, n, row_step):
         vi = v[i]
         for j in range(i + 1 + theiler, n):
             vj = v[j]
@@ -124,6 +131,26 @@ def _pair_histogram_fine(v, theiler, inv_width, nbins):
 _FINE_BINS = 1 << 16
 
 
+def default_workers():
+    """Threads for the pair pass: the cores this process may run on."""
+    return len(os.sched_getaffinity(0))
+
+
+def _fine_histogram(v, theiler, inv_width, workers):
+    """:func:`_pair_histogram_fine` over all rows, in ``workers`` threads (the kernel drops the GIL).
+
+    Every pair is computed by the same instructions whichever thread takes it, so the
+    result does not depend on ``workers``.
+    """
+    if workers == 1:
+        return _pair_histogram_fine(v, theiler, inv_width, _FINE_BINS)
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        parts = list(pool.map(lambda r: _pair_histogram_fine(v, theiler, inv_width, _FINE_BINS, r, workers),
+                              range(workers)))
+    hist = np.sum([p[0] for p in parts], axis=0)
+    return hist, min(p[1] for p in parts), max(p[2] for p in parts)
+
+
 @dataclass(frozen=True)
 class CorrelationSum:
     """Correlation sum C(eps) on the radius grid (Eq. 4.3) and the fitted slope."""
@@ -136,7 +163,7 @@ class CorrelationSum:
     n_pairs: int
 
 
-def correlation_sum(vectors, n_radii=100, spacing='linear', theiler=0, method='fine'):
+def correlation_sum(vectors, n_radii=100, spacing='linear', theiler=0, method='fine', workers=None):
     """Correlation sum of Eq. (4.3) at ``n_radii`` radii between the shortest and longest distance.
 
     Parameters
@@ -160,6 +187,9 @@ def correlation_sum(vectors, n_radii=100, spacing='linear', theiler=0, method='f
         the radii are read from the cumulative fine histogram, interpolated linearly
         inside the one fine bin a radius falls in (the counting error is at most the
         content of that bin, 1/65536 of the distance range).
+    workers : int, optional
+        Threads sharing the pair pass of 'fine' (default: :func:`default_workers`);
+        the result is the same for any number.
 
     Returns
     -------
@@ -180,7 +210,10 @@ def correlation_sum(vectors, n_radii=100, spacing='linear', theiler=0, method='f
         r = np.sqrt(np.sum(v.astype(np.float64) ** 2, axis=1))
         bound = _max_distance_bound(v, np.argsort(-r), r) * (1.0 + 1e-6) + 1e-300
         width = bound / _FINE_BINS
-        fine, dmin, dmax = _pair_histogram_fine(v, theiler, 1.0 / width, _FINE_BINS)
+        workers = default_workers() if workers is None else int(workers)
+        if workers < 1:
+            raise ValueError(f'workers must be at least 1, got {workers}')
+        fine, dmin, dmax = _fine_histogram(v, theiler, 1.0 / width, min(workers, n))
     elif method != 'exact':
         raise ValueError(f'unknown method {method!r}')
     else:
@@ -252,14 +285,14 @@ def fit_scaling_region(radii, c, c_range=(1e-4, 1e-2), min_points=4):
 
 
 def correlation_dimension_vectors(vectors, n_radii=100, spacing='linear', c_range=(1e-4, 1e-2),
-                                  theiler=0, full_output=False, method='fine'):
+                                  theiler=0, full_output=False, method='fine', workers=None):
     """Correlation dimension of a set of reconstructed vectors (slope of log C(eps) vs log eps, Eq. 4.3).
 
     See :func:`correlation_sum` and :func:`fit_scaling_region` for the parameters.
     With ``full_output`` a :class:`CorrelationSum` is returned instead of the slope.
     """
     radii, c, n_pairs = correlation_sum(vectors, n_radii=n_radii, spacing=spacing, theiler=theiler,
-                                        method=method)
+                                        method=method, workers=workers)
     slope, mask = fit_scaling_region(radii, c, c_range=c_range)
     if full_output:
         return CorrelationSum(radii, c, mask, slope, int(np.asarray(vectors).shape[0]), int(n_pairs))
@@ -267,7 +300,8 @@ def correlation_dimension_vectors(vectors, n_radii=100, spacing='linear', c_rang
 
 
 def correlation_dimension(x, m=15, tau=8, alpha=15, n_radii=100, spacing='linear',
-                          c_range=(1e-4, 1e-2), theiler=0, full_output=False, method='fine'):
+                          c_range=(1e-4, 1e-2), theiler=0, full_output=False, method='fine',
+                          workers=None):
     """Correlation dimension (CD) of a time series, thesis §5.2.8.
 
     Vectors by Eq. (5.13) with vector length ``m = 15``, delay ``tau = 8`` and spacing
@@ -289,7 +323,8 @@ def correlation_dimension(x, m=15, tau=8, alpha=15, n_radii=100, spacing='linear
     v = delay_embed(x, m=m, tau=tau, alpha=alpha)
     try:
         return correlation_dimension_vectors(v, n_radii=n_radii, spacing=spacing, c_range=c_range,
-                                             theiler=theiler, full_output=full_output, method=method)
+                                             theiler=theiler, full_output=full_output, method=method,
+                                             workers=workers)
     except ValueError:
         if full_output:
             raise

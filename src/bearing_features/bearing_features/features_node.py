@@ -19,7 +19,7 @@ import time
 import numpy as np
 import rclpy
 from geometry_msgs.msg import Vector3Stamped
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
@@ -31,7 +31,7 @@ from bearing_msgs_py.schema import CORE_INDEX_NAMES, SCHEMA_VERSION, STATUS_TEXT
 
 from .cdr import decode_vector3_stamped, frame_ids
 from .characteristic import defect_frequencies
-from .indices import compute_indices
+from .indices import IndexConfig, compute_indices
 from .window import WindowAssembler, WindowConfig, analysis_signal
 
 AXES = {'x': 0, 'y': 1, 'z': 2, 'horizontal': 0, 'vertical': 1, 'axial': 2}
@@ -107,6 +107,10 @@ class FeaturesNode(Node):
         self.declare_parameter('executor', 'events', ParameterDescriptor(
             description="'events' (rclpy.experimental.EventsExecutor, fastest intake) or 'single' "
                         "(SingleThreadedExecutor); read once at start", read_only=True))
+        self.declare_parameter('compute_threads', 0, ParameterDescriptor(
+            description='threads sharing the correlation-dimension pair pass; 0 = every core '
+                        '(set 1 when several bearings share a small machine); read once at start',
+            read_only=True, integer_range=[IntegerRange(from_value=0, to_value=256, step=1)]))
         self.declare_parameter('analysis_rate_hz', 6000.0, _fp(
             'integer multiples of this rate are decimated to it before analysis (thesis: 6 kHz); '
             '0 = analyse at the stream rate', 0.0, 1.0e6))
@@ -139,6 +143,8 @@ class FeaturesNode(Node):
         self.pub = self.create_publisher(Float64MultiArray, topics.INDICES, qos.INDICES_QOS)
         self.create_subscription(Vector3Stamped, topics.ACCEL, self._on_accel, qos.SAMPLES_QOS, raw=True)
         self.create_subscription(Float64, topics.SPEED, self._on_speed, qos.SPEED_QOS)
+        threads = int(self._p('compute_threads'))
+        self._index_config = IndexConfig(cd_workers=threads or None)
         self._assembler = WindowAssembler(self._window_config())
         self._worker = threading.Thread(target=self._work, name='features-worker', daemon=True)
         self._worker.start()
@@ -257,7 +263,8 @@ class FeaturesNode(Node):
         if w.ok:
             x, fs = analysis_signal(w.samples[:, 0], w.fs, float(self._p('analysis_rate_hz')))
             try:
-                values.update(compute_indices(x, fs, speed, bearing=str(self._p('bearing'))))
+                values.update(compute_indices(x, fs, speed, bearing=str(self._p('bearing')),
+                                              config=self._index_config))
             except ValueError as exc:
                 self.get_logger().warning(f'window ending {w.t_end:.3f}: indices not computed: {exc}')
                 values['status'] = float(int(WindowStatus.TOO_SHORT))

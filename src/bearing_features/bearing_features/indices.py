@@ -35,6 +35,7 @@ class IndexConfig:
     cd_radii: int = 100
     cd_spacing: str = 'linear'
     cd_c_range: tuple = (1e-4, 1e-2)
+    cd_workers: int | None = None        # threads for the pair pass; None: every core
     # MACW, §5.2.7
     macw_wavelet: str = 'db4'
     macw_level: int = 4
@@ -65,6 +66,8 @@ class IndexConfig:
             raise ValueError(f'hfrt_band must be (low, high) with 0 <= low < high, got {self.hfrt_band}')
         if self.cd_m < 1 or self.cd_tau < 1 or self.cd_alpha < 1:
             raise ValueError('cd_m, cd_tau and cd_alpha must be positive')
+        if self.cd_workers is not None and self.cd_workers < 1:
+            raise ValueError(f'cd_workers must be at least 1 (or None), got {self.cd_workers}')
 
 
 def hfrt_band(x, fs, freqs, config=IndexConfig()):
@@ -122,7 +125,8 @@ def compute_indices(x, fs, speed_rpm, bearing='SKF 6204', config=None):
     out = dict.fromkeys(CORE_INDEX_NAMES, float('nan'))
     out['nie'] = _safe(nie, x, fs, cfg.nie_cutoff_hz, cfg.nie_delay_s, cfg.nie_dim, cfg.nie_bins)
     out['cd'] = _safe(correlation_dimension, x, m=cfg.cd_m, tau=cfg.cd_tau, alpha=cfg.cd_alpha,
-                      n_radii=cfg.cd_radii, spacing=cfg.cd_spacing, c_range=cfg.cd_c_range)
+                      n_radii=cfg.cd_radii, spacing=cfg.cd_spacing, c_range=cfg.cd_c_range,
+                      workers=cfg.cd_workers)
     out['macw'] = _safe(macw, x, cfg.macw_wavelet, cfg.macw_level)
     out['lle'] = _safe(largest_lyapunov, x, fs, freqs.bpfo, cfg.lle_cutoff_hz,
                        scale_min=cfg.lle_scale_min, scale_max=cfg.lle_scale_max,
@@ -150,6 +154,6 @@ def compute_indices(x, fs, speed_rpm, bearing='SKF 6204', config=None):
     out['bandpass_cd'] = _safe(bandpass_cd, x, fs, freqs.shaft, cfg.bandpass_half_width_hz,
                                m=cfg.cd_m, tau=cfg.cd_tau, alpha=cfg.cd_alpha,
                                n_radii=cfg.cd_radii, spacing=cfg.cd_spacing,
-                               c_range=cfg.cd_c_range)
+                               c_range=cfg.cd_c_range, workers=cfg.cd_workers)
     return {k: (v if not (isinstance(v, float) and math.isinf(v)) else float('nan'))
             for k, v in out.items()}

@@ -9,4 +9,5 @@
     speed_rpm: 1500.0     # used when no bearing/speed arrives for speed_timeout_s
     speed_timeout_s: 2.0
     analysis_rate_hz: 6000.0
+    compute_threads: 0    # correlation-dimension threads; 0 = every core
     frame_id: ""          # "" = accept the first frame id received

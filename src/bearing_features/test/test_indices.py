@@ -134,3 +134,25 @@ def test_fast_correlation_sum_matches_the_exact_two_pass_count():
         np.testing.assert_allclose(c2, c1, atol=2e-5)
     assert correlation_dimension(x, method='fine') == pytest.approx(correlation_dimension(x, method='exact'),
                                                                      abs=0.01)
+
+
+@pytest.mark.parametrize('workers', [2, 3, 7])
+def test_correlation_sum_is_the_same_whatever_the_number_of_threads(workers):
+    # The rows of the pair triangle are split between threads; every pair must be
+    # counted once, so the counts (integers) and the extremes are identical.
+    from bearing_features.correlation_dimension import correlation_sum
+    rng = np.random.default_rng(5)
+    v = rng.standard_normal((1501, 15))
+    r1, c1, n1 = correlation_sum(v, workers=1)
+    r2, c2, n2 = correlation_sum(v, workers=workers)
+    assert n1 == n2 == 1501 * 1500 // 2
+    np.testing.assert_array_equal(r2, r1)
+    np.testing.assert_array_equal(c2, c1)
+
+
+def test_correlation_sum_rejects_a_thread_count_below_one():
+    from bearing_features.correlation_dimension import correlation_sum
+    with pytest.raises(ValueError, match='workers'):
+        correlation_sum(np.random.default_rng(0).standard_normal((50, 3)), workers=0)
+    with pytest.raises(ValueError, match='cd_workers'):
+        IndexConfig(cd_workers=0)

@@ -30,8 +30,11 @@ from .scenario import Scenario
 from .simulator import Simulator
 
 ENCAPSULATION = b'\x00\x01\x00\x00'   # CDR little endian
-TIMER_PERIOD_S = 0.02          # batch period: 50 bursts per second
-MAX_BATCH_S = 0.25             # at most this much signal per burst (catches up later)
+TIMER_PERIOD_S = 0.01          # batch period: 100 bursts per second
+# At most this much signal per burst; a node behind catches up by many small bursts. Big
+# ones cost more per message (24 kHz: 36 us/sample with 0.25 s bursts once behind, which
+# kept it behind, against 12 us with 0.02 s; bench/pipeline.py).
+MAX_BATCH_S = 0.02
 
 
 def serialize_accel_batch(stamps_ns, xyz, frame_id: str) -> list[bytes]:

@@ -139,12 +139,15 @@ class FeaturesNode(Node):
         self._last_ns = None
         self._period_ns = None
         self.n_windows = 0
+        self._index_config = IndexConfig(cd_workers=int(self._p('compute_threads')) or None)
 
+        # Load the compiled kernels now: a first window would otherwise hold the intake
+        # thread off for a quarter of a second while they load.
+        compute_indices(np.random.default_rng(0).standard_normal(12000), 6000.0, 1500.0,
+                        config=self._index_config)
         self.pub = self.create_publisher(Float64MultiArray, topics.INDICES, qos.INDICES_QOS)
         self.create_subscription(Vector3Stamped, topics.ACCEL, self._on_accel, qos.SAMPLES_QOS, raw=True)
         self.create_subscription(Float64, topics.SPEED, self._on_speed, qos.SPEED_QOS)
-        threads = int(self._p('compute_threads'))
-        self._index_config = IndexConfig(cd_workers=threads or None)
         self._assembler = WindowAssembler(self._window_config())
         self._worker = threading.Thread(target=self._work, name='features-worker', daemon=True)
         self._worker.start()

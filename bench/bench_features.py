@@ -104,6 +104,9 @@ def cd_vs_nolds(x, repeats):
     full = cdm.correlation_dimension_vectors(v, full_output=True)
     ours, _ = timed(lambda: cdm.correlation_dimension_vectors(v), repeats)
     ours['value'] = float(full.dimension)
+    ours['threads'] = cdm.default_workers()
+    # nolds runs on one core: ours on one thread too, so the ratio is not just the cores.
+    one, _ = timed(lambda: cdm.correlation_dimension_vectors(v, workers=1), repeats)
     radii = full.radii[full.fit_mask]
     original = nm.delay_embedding
     try:
@@ -123,7 +126,7 @@ def cd_vs_nolds(x, repeats):
         nm.delay_embedding = original
     return {'n_vectors': int(v.shape[0]), 'dim': int(v.shape[1]), 'n_pairs': int(full.n_pairs),
             'scaling_region_radii': [float(radii[0]), float(radii[-1]), int(radii.size)],
-            'ours': ours, 'nolds_same_vectors_same_radii_lsq': same,
+            'ours': ours, 'ours_one_thread': one, 'nolds_same_vectors_same_radii_lsq': same,
             'nolds_same_vectors_default_radii_ransac': dflt,
             'speedup_same_radii': same['median_s'] / ours['median_s']}
 
@@ -244,6 +247,7 @@ def main(argv=None):
         print(f'\n{key}: {c["n_vectors"]} vectors x {c["dim"]}, {c["n_pairs"]} pairs')
         for name in ('ours', 'nolds_same_vectors_same_radii_lsq', 'nolds_same_vectors_default_radii_ransac'):
             print(f'  {name:42s} CD {c[name]["value"]:.4f}  {c[name]["median_s"]:.3f} s')
+        print(f'  {"ours, one thread":42s}           {c["ours_one_thread"]["median_s"]:.3f} s')
         print(f'  nolds with its self-matches removed       CD '
               f'{c["nolds_same_vectors_same_radii_lsq"]["value_without_self_matches"]:.4f}')
     lle = res['lle_vs_nolds']

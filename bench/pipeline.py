@@ -145,12 +145,13 @@ def _proc_end(p):
         return {'rss_mb': None, 'peak_rss_mb': None}
 
 
-def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, log=lambda s: print(s, flush=True)):
+def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, compute_threads=0, log=lambda s: print(s, flush=True)):
     """Run ``n_sets`` bearing sets at ``rate_hz`` for ``duration_s`` of measurement; return the figures."""
     from bearing_msgs_py.rosenv import DomainLease, NodeProcess, isolated_env
     namespaces = [f'/bench/b{i}' for i in range(n_sets)]
     procs = {}                                    # (ns, name) -> NodeProcess
     res = {'n_sets': n_sets, 'sample_rate_hz': rate_hz, 'duration_s': duration_s, 'window_s': window_s,
+           'compute_threads': compute_threads,
            'load_avg_start': None}
     state = tempfile.TemporaryDirectory(prefix='bench_health_')
     lease = DomainLease()
@@ -163,7 +164,7 @@ def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, log=lambda s: print(s, 
             procs[ns, 'health'] = NodeProcess('bearing_health', 'health', env=env, args=_ros_args(
                 {'bearing_id': f'b{i}', 'state_dir': state.name}, ns))
             procs[ns, 'features'] = NodeProcess('bearing_features', 'features', env=env, args=_ros_args(
-                {'window_s': window_s}, ns))
+                {'window_s': window_s, 'compute_threads': compute_threads}, ns))
         for (ns, name), p in procs.items():
             text = "bearing '" if name == 'health' else 'waiting for'
             if not p.wait_for_output(text, timeout=STARTUP_TIMEOUT_S):
@@ -296,6 +297,8 @@ def main(argv=None):
                     help='numbers of bearing sets at --scale-rate, tried in order until one is not carried')
     ap.add_argument('--scale-rate', type=float, default=6000.0)
     ap.add_argument('--window-s', type=float, default=10.0)
+    ap.add_argument('--compute-threads', type=int, default=0,
+                    help="features nodes' compute_threads (0 = every core)")
     a = ap.parse_args(argv)
     duration = a.duration or (20.0 if a.quick else 60.0)
     out = {'benchmark': 'pipeline', 'machine': machine(), 'args': {**vars(a), 'duration': duration},
@@ -303,7 +306,7 @@ def main(argv=None):
     print(f'pipeline: one set at {a.rates} Hz, then {a.scale} sets at {a.scale_rate:g} Hz, {duration:g} s each')
     def attempt(n, rate):
         try:
-            return run_sets(n, rate, duration, a.window_s)
+            return run_sets(n, rate, duration, a.window_s, a.compute_threads)
         except Exception as exc:  # noqa: BLE001 - one failed run is reported, the others still run
             print(f'  {n} set(s) at {rate:g} Hz FAILED: {type(exc).__name__}: {exc}', flush=True)
             return {'n_sets': n, 'sample_rate_hz': rate, 'carried': False, 'error': f'{type(exc).__name__}: {exc}'}

@@ -112,11 +112,18 @@ def features_rows(res):
         c = res[key]
         ours, nol = c['ours'], c['nolds_same_vectors_same_radii_lsq']
         rr = ratio(nol, ours)
-        rows.append({'item': '2 indices', 'figure': f'CD, {label}: {c["n_vectors"]} vectors × {c["dim"]}, s '
+        one = c.get('ours_one_thread')
+        threads = f', {ours["threads"]} threads' if 'threads' in ours else ''
+        rows.append({'item': '2 indices', 'figure': f'CD, {label}: {c["n_vectors"]} vectors × {c["dim"]}{threads}, s '
                                                     f'(value)', 'measured': f'{_r(ours, ".3f")} (CD {ours["value"]:.4f})',
                      'peer': f'nolds.corr_dim same vectors/radii: {_r(nol, ".2f")} (CD {nol["value"]:.4f}; '
                              f'{nol["value_without_self_matches"]:.4f} without its self-matches)',
                      'ratio': _r(rr, '.1f'), 'goal': '≥ 10× faster', 'met': _met(rr['median'] >= 10)})
+        if one:
+            r1 = ratio(nol, one)
+            rows.append({'item': '2 indices', 'figure': f'CD, {label}: the same on one thread, s',
+                         'measured': _r(one, '.3f'), 'peer': 'nolds.corr_dim (one core), as above',
+                         'ratio': _r(r1, '.1f'), 'goal': '≥ 10× faster', 'met': _met(r1['median'] >= 10)})
     lle = res['lle_vs_nolds']
     w, ro = lle['window']['ours_wolf'], lle['window']['nolds_lyap_r']
     rows.append({'item': '2 indices', 'figure': f'LLE (Wolf), {lle["poincare_points"]} Poincaré points, s (value)',

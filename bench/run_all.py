@@ -177,7 +177,9 @@ def pipeline_rows(res):
             goal = 'no loss' + (', 3 processes ≤ 1 core' if rate == 6000 else '')
             ok = s['carried'] and (r['cpu_cores_total'] <= 1.0 if rate == 6000 else True)
         else:
-            goal, ok = 'feature intake lossless', intake_ok
+            # lossless intake counts only if the stream really ran at the rate
+            achieved = (s.get('publish_rate_hz') or 0) >= 0.99 * rate
+            goal, ok = 'feature intake lossless at the rate', intake_ok and achieved
         rows.append({'item': '4 pipeline', 'figure': f'{rate / 1000:g} kHz, {r["wall_s"]:.0f} s: samples published '
                                                      f'/ received / lost',
                      'measured': f'{s["published"]} / {s["received"]} / {lost} inside, {s.get("undelivered_at_end")} '

@@ -32,25 +32,31 @@ def _table_value(ind, key, fault):
 
 
 def simulate_indices(fault, severity, speed_rpm, n_windows, axis=1, noise_snr_db=None,
-                     bearing='SKF 6204', seed0=0):
-    """Index dicts of ``n_windows`` independent 10 s simulated windows (one seed each)."""
+                     bearing='SKF 6204', seed0=0, mass_kg=None):
+    """Index dicts of ``n_windows`` independent 10 s simulated windows (one seed each).
+
+    ``mass_kg`` None is the model's m = W/g; 23.004 is the thesis-mass reading under
+    which the healthy bearing is chaotic at 900-1800 rpm (docs/bearing_sim.md).
+    """
     from bearing_sim.scenario import Scenario, simulate
     out = []
     for k in range(n_windows):
         s = Scenario(bearing=bearing, speed_rpm=speed_rpm, fault=fault, fault_severity=severity,
-                     noise_snr_db=noise_snr_db, seed=seed0 + k)
+                     noise_snr_db=noise_snr_db, seed=seed0 + k, mass_kg=mass_kg)
         _, acc = simulate(s)
         out.append(compute_indices(acc[:, axis], s.sample_rate_hz, speed_rpm, bearing=bearing))
     return out
 
 
-def simulated_table(speed_rpm=1500.0, n_windows=35, noise_snr_db=None, axis=1):
+def simulated_table(speed_rpm=1500.0, n_windows=35, noise_snr_db=None, axis=1, mass_kg=None):
     """Table 5.2 on simulated data: ``{fault: {abbrev: row}}`` plus the mean index values."""
-    normal = simulate_indices('none', 'small', speed_rpm, n_windows, axis, noise_snr_db)
+    normal = simulate_indices('none', 'small', speed_rpm, n_windows, axis, noise_snr_db, mass_kg=mass_kg)
     tables, means = {}, {'none': _means(normal)}
     for fault in ('inner', 'outer', 'ball'):
-        small = simulate_indices(fault, 'small', speed_rpm, n_windows, axis, noise_snr_db, seed0=1000)
-        large = simulate_indices(fault, 'large', speed_rpm, n_windows, axis, noise_snr_db, seed0=2000)
+        small = simulate_indices(fault, 'small', speed_rpm, n_windows, axis, noise_snr_db, seed0=1000,
+                                 mass_kg=mass_kg)
+        large = simulate_indices(fault, 'large', speed_rpm, n_windows, axis, noise_snr_db, seed0=2000,
+                                 mass_kg=mass_kg)
         means[f'{fault} small'], means[f'{fault} large'] = _means(small), _means(large)
         rows = {}
         for abbrev, key in TABLE_INDICES:
@@ -140,12 +146,14 @@ def main(argv=None):
     ap.add_argument('--windows', type=int, default=35, help='windows per condition (sim)')
     ap.add_argument('--speed', type=float, default=1500.0, help='shaft speed, rpm (sim)')
     ap.add_argument('--snr', type=float, default=None, help='sensor noise SNR, dB (sim)')
+    ap.add_argument('--mass-kg', type=float, default=None,
+                    help='rotor mass, kg (sim; default m = W/g, 23.004 = the thesis-mass reading)')
     ap.add_argument('--window-s', type=float, default=1.0, help='window length, s (cwru)')
     a = ap.parse_args(argv)
     if a.study == 'sim':
-        tables, means = simulated_table(a.speed, a.windows, a.snr)
+        tables, means = simulated_table(a.speed, a.windows, a.snr, mass_kg=a.mass_kg)
         print(f'Simulated SKF 6204, {a.speed:g} rpm, {a.windows} windows of 10 s per condition, '
-              f'SNR {a.snr} dB, vertical axis\n')
+              f'SNR {a.snr} dB, vertical axis, mass {a.mass_kg or "W/g"} kg\n')
         for fault, rows in tables.items():
             print(f'**{fault}**\n\n' + markdown_table(rows) + '\n')
         keys = ('nie', 'cd', 'macw', 'lle', 'kurtosis', 'rms')

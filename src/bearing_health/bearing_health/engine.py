@@ -305,7 +305,7 @@ class HealthEngine:
         # 4. diagnosis grade inside its training domain
         grade = (self.model.grade(vals['nie'], vals['cd'], vals['macw'], bearing=cfg.bearing,
                                   speed_rpm=float(indices.get('speed_rpm', math.nan)),
-                                  window_s=float(indices.get('window_s', math.nan)))
+                                  window_s=float(indices.get('window_s', math.nan)), baseline=normal)
                  if cfg.use_grade else None)
         by_grade = False
         if grade is not None:

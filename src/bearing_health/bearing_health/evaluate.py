@@ -32,7 +32,8 @@ import numpy as np
 
 from .baselines import Mlp, Rbf
 from .dataset import SIM_6204_LIFE, TABLE_7_1, SimSettings, diagnosis_dataset, run_to_damage
-from .diagnosis import DiagnosisConfig, grading_errors, train_diagnosis
+from .diagnosis import (DiagnosisConfig, choose_config, grading_errors, healthy_baselines, relative_inputs,
+                        train_diagnosis)
 from .engine import EngineConfig, HealthEngine
 from .model import HealthModel
 from .prognosis import (AnfisForecaster, ForecasterConfig, KalmanConfig, KalmanTrend, false_condition_prediction,
@@ -65,20 +66,34 @@ def datasets_root():
 
 # ---------------------------------------------------------------------- Table 6.2
 def table_6_2(settings=SimSettings()):
-    """ANFIS, MLP and RBF on the simulated Table 6.1 protocol."""
+    """ANFIS, MLP and RBF on the simulated Table 6.1 protocol, on the indices as they are
+    (the thesis) and relative to the healthy baseline at each speed (ours).
+
+    The ANFIS configuration (inputs, functions per input) is chosen by 5-fold
+    cross-validation inside the training vectors (three fold seeds); the test vectors
+    play no part in the choice.
+    """
     data = diagnosis_dataset(settings)
-    x, g, tr = data['x'], data['grade'], data['train']
+    x, g, tr, rpm = data['x'], data['grade'], data['train'], data['speed_rpm']
+    chosen, cv = choose_config(x[tr], g[tr], rpm[tr])
+    base = healthy_baselines(x[tr], g[tr], rpm[tr])
+    xr = relative_inputs(x, rpm, base)
     rows = {}
-    for name, make in (('MLP', lambda: Mlp()), ('RBF', lambda: Rbf()),
-                       ('ANFIS', None)):
-        t0 = time.perf_counter()
-        if make is None:
-            net = train_diagnosis(x[tr], g[tr], DiagnosisConfig())
-        else:
-            net = make().fit(x[tr], g[tr])
-        dt = time.perf_counter() - t0
-        fa, fg = grading_errors(g[~tr], net.predict(x[~tr]))
-        rows[name] = {'false_alarms': fa, 'false_gradings': fg, 'train_s': dt, 'thesis': THESIS_6_2[name]}
+    for inputs, xx in (('absolute', x), ('relative', xr)):
+        for name, make in (('MLP', lambda: Mlp()), ('RBF', lambda: Rbf()), ('ANFIS', None)):
+            t0 = time.perf_counter()
+            if make is None:
+                n_mfs = DiagnosisConfig().n_mfs if inputs == 'absolute' else chosen.n_mfs
+                net = train_diagnosis(xx[tr], g[tr], DiagnosisConfig(n_mfs=n_mfs))
+            else:
+                net = make().fit(xx[tr], g[tr])
+            dt = time.perf_counter() - t0
+            fa, fg = grading_errors(g[~tr], net.predict(xx[~tr]))
+            label = name if inputs == 'absolute' else f'{name}, relative'
+            rows[label] = {'false_alarms': fa, 'false_gradings': fg, 'train_s': dt, 'inputs': inputs,
+                           'thesis': THESIS_6_2[name] if inputs == 'absolute' else None}
+            if make is None:
+                rows[label]['n_mfs'] = n_mfs
     # the class means, for the docs (what the simulated indices look like)
     means = {}
     for f in ('none', 'inner', 'outer', 'ball'):
@@ -87,7 +102,9 @@ def table_6_2(settings=SimSettings()):
             if m.any():
                 means[f'{f}/{s}'] = [float(v) for v in x[m].mean(axis=0)] + [float(v) for v in x[m].std(axis=0)]
     return {'rows': rows, 'n_train': int(tr.sum()), 'n_test': int((~tr).sum()), 'class_stats': means,
-            'settings': settings.__dict__}
+            'settings': settings.__dict__, 'cv': cv,
+            'cv_choice': {'inputs': chosen.inputs, 'n_mfs': chosen.n_mfs},
+            'baselines': {str(k): [float(v) for v in b] for k, b in base.items()}}
 
 
 # ---------------------------------------------------------------------- Tables 7.3 / 7.4
@@ -353,17 +370,37 @@ def render_markdown(res):
         st = t62['settings']
         a('## Table 6.2 — diagnosis on the simulated Table 6.1 protocol')
         a('')
-        a(f'560 vectors [NIE, CD, MACW] from `bearing_sim` + `bearing_features` ({st["bearing"]}, '
+        a(f'{t62["n_train"] + t62["n_test"]} vectors [NIE, CD, MACW] from `bearing_sim` + `bearing_features` ({st["bearing"]}, '
           f'{st["window_s"]} s windows at {st["sample_rate_hz"]:.0f} Hz, SNR {st["noise_snr_db"]} dB, '
           f'axis {st["axis"]}); {t62["n_train"]} train, {t62["n_test"]} test, stratified per cell. '
-          'False alarm = normal/damaged confusion; false grading = wrong damage level (§6.2).')
+          'False alarm = normal/damaged confusion; false grading = wrong damage level (§6.2). '
+          'Table 6.1 lists 160 normal and 24 x 15 fault sets, 520 in all; the text says 560 '
+          '(120 training, 440 test). We follow the table, so 400 vectors are tested.')
         a('')
-        a('| network | false alarms (ours) | false gradings (ours) | thesis false alarms | thesis false gradings | train time (s) |')
-        a('|---|---|---|---|---|---|')
+        a('*Absolute* inputs are the indices as they are (the thesis). *Relative* inputs are each index '
+          'divided by the mean of the healthy training vectors at the same speed, as the monitor divides by '
+          'its learned baseline; that takes out the speed dependence of the indices (beyond the thesis).')
+        a('')
+        a('| network | inputs | false alarms (ours) | false gradings (ours) | thesis false alarms | thesis false gradings | train time (s) |')
+        a('|---|---|---|---|---|---|---|')
         for name, r in t62['rows'].items():
-            a(f'| {name} | {r["false_alarms"]} | {r["false_gradings"]} | {r["thesis"][0]} | {r["thesis"][1]} | '
-              f'{r["train_s"]:.3f} |')
+            th = r['thesis'] or ('—', '—')
+            mfs = f' ({r["n_mfs"]} functions per input)' if 'n_mfs' in r else ''
+            a(f'| {name}{mfs} | {r.get("inputs", "absolute")} | {r["false_alarms"]} | {r["false_gradings"]} | '
+              f'{th[0]} | {th[1]} | {r["train_s"]:.3f} |')
         a('')
+        if t62.get('cv'):
+            a('Choice of the ANFIS configuration by 5-fold cross-validation inside the training vectors '
+              '(errors summed over three fold seeds; the test vectors are not used):')
+            a('')
+            a('| inputs | functions per input | CV false alarms | CV false gradings |')
+            a('|---|---|---|---|')
+            for r in t62['cv']:
+                a(f'| {r["inputs"]} | {r["n_mfs"]} | {r["false_alarms"]} | {r["false_gradings"]} |')
+            c = t62['cv_choice']
+            a('')
+            a(f'Chosen: {c["inputs"]} inputs, {c["n_mfs"]} functions per input.')
+            a('')
         a('Goal (issue 5): ANFIS 0 false alarms, at most 5 false gradings of 440, training at most 0.3 s.')
         a('')
         a('Class means ± std of the simulated indices (what the classifier sees):')

@@ -14,6 +14,7 @@ Either part may be absent; the engine then works on the rules alone.
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
 from dataclasses import dataclass, field
@@ -63,8 +64,17 @@ class HealthModel:
     forecaster: AnfisForecaster | None = None
     metadata: dict = field(default_factory=dict)
 
-    def grade(self, nie, cd, macw, margin=0.0, bearing=None, speed_rpm=None, window_s=None):
+    @property
+    def relative(self):
+        """True when the diagnosis was trained on baseline-relative indices (diagnosis.py)."""
+        return self.diagnosis is not None and 'baselines' in self.diagnosis.metadata
+
+    def grade(self, nie, cd, macw, margin=0.0, bearing=None, speed_rpm=None, window_s=None, baseline=None):
         """Diagnosis grade of one vector, or ``None`` outside the model's training domain.
+
+        A :attr:`relative` model grades ``index / baseline[index]`` (the learned normal
+        values of this bearing, a dict by index name) and gives ``None`` until there is
+        a baseline.
 
         The domain is the box of training inputs and, when the model records them
         (``metadata['diagnosis']['bearing']``, ``['speed_rpm_range']`` and
@@ -89,6 +99,11 @@ class HealthModel:
                 abs(float(window_s) / float(trained_window) - 1.0) > 0.05:
             return None
         x = [[nie, cd, macw]]
+        if self.relative:
+            b = [(baseline or {}).get(k, math.nan) for k in DIAGNOSIS_INPUTS]
+            if not all(math.isfinite(v) and v > 0 for v in b):
+                return None
+            x = [[v / bv for v, bv in zip(x[0], b)]]
         if not self.diagnosis.in_domain(x, margin)[0]:
             return None
         return float(self.diagnosis.predict(x)[0])

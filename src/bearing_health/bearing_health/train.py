@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 
 from .dataset import TABLE_7_1, SimSettings, diagnosis_dataset, run_to_damage
-from .diagnosis import DiagnosisConfig, train_diagnosis
+from .diagnosis import choose_config, train_diagnosis
 from .model import DEFAULT_MODEL, HealthModel
 from .prognosis import AnfisForecaster, ForecasterConfig
 
@@ -70,10 +70,14 @@ def train_model(window_s=10.0, seed=0, log=print, forecaster_bag=None, baseline_
     t_data = time.perf_counter() - t0
     tr = data['train']
     t0 = time.perf_counter()
-    diag = train_diagnosis(data['x'][tr], data['grade'][tr], DiagnosisConfig())
+    config, cv = choose_config(data['x'][tr], data['grade'][tr], data['speed_rpm'][tr])
+    t_cv = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    diag = train_diagnosis(data['x'][tr], data['grade'][tr], config, speed_rpm=data['speed_rpm'][tr])
     t_diag = time.perf_counter() - t0
-    log(f'diagnosis ANFIS: {int(tr.sum())} training vectors, {diag.metadata["epochs_run"]} epochs, '
-        f'{t_diag:.3f} s')
+    log(f'diagnosis ANFIS ({config.inputs} inputs, {config.n_mfs} functions per input, chosen by '
+        f'cross-validation in {t_cv:.1f} s): {int(tr.sum())} training vectors, '
+        f'{diag.metadata["epochs_run"]} epochs, {t_diag:.3f} s')
     t0 = time.perf_counter()
     if forecaster_bag:
         t_s, x = series_from_bag(forecaster_bag)
@@ -92,7 +96,8 @@ def train_model(window_s=10.0, seed=0, log=print, forecaster_bag=None, baseline_
     meta = {'diagnosis': {'data': 'simulated Table 6.1 protocol', 'settings': settings.__dict__,
                           'bearing': settings.bearing,
                           'speed_rpm_range': [float(data['speed_rpm'].min()), float(data['speed_rpm'].max())],
-                          'n_train': int(tr.sum()), 'train_time_s': round(t_diag, 4)},
+                          'n_train': int(tr.sum()), 'train_time_s': round(t_diag, 4),
+                          'inputs': config.inputs, 'n_mfs': config.n_mfs, 'cross_validation': cv},
             'forecaster': {'data': f'{source}, relative to its first {baseline_s:.0f} s, step target',
                            'n_windows': int(len(t_s)), 'train_time_s': round(t_fc, 4)},
             'build_time_s': {'diagnosis_data': round(t_data, 1), 'life_data': round(t_life, 1)}}

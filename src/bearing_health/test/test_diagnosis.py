@@ -65,3 +65,61 @@ def test_packaged_model_is_small_json_and_loads():
     assert m.grade(*mid, bearing='SKF 6204', speed_rpm=300.0) is None   # outside 900-1800 rpm
     assert m.grade(*mid, bearing='SKF 6204', window_s=10.0) is not None
     assert m.grade(*mid, bearing='SKF 6204', window_s=2.0) is None      # trained on 10 s windows
+
+
+def _speed_dependent_classes(rng, n_per=30):
+    # Grade g at speed s: every index scales with speed, the fault multiplies it by
+    # (1 + 0.6 (g - 1)); on the raw values the classes overlap across speeds.
+    x, g, rpm = [], [], []
+    for s in (900.0, 1800.0):
+        for grade in (1, 2, 3):
+            scale = (s / 900.0) * (1.0 + 0.6 * (grade - 1))
+            x.append(scale * (1.0 + 0.03 * rng.standard_normal((n_per, 3))))
+            g += [grade] * n_per
+            rpm += [s] * n_per
+    return np.vstack(x), np.array(g, dtype=float), np.array(rpm)
+
+
+def test_relative_inputs_divide_by_the_healthy_mean_at_the_nearest_speed():
+    from bearing_health.diagnosis import healthy_baselines, relative_inputs
+    x = np.array([[2.0, 4.0, 6.0], [4.0, 8.0, 12.0], [3.0, 3.0, 3.0]])
+    base = healthy_baselines(x, [1, 1, 2], [900.0, 1800.0, 900.0])
+    assert set(base) == {900.0, 1800.0}
+    rel = relative_inputs([[4.0, 4.0, 6.0], [8.0, 8.0, 12.0]], [950.0, 1700.0], base)
+    np.testing.assert_allclose(rel, [[2.0, 1.0, 1.0], [2.0, 1.0, 1.0]])
+    with pytest.raises(ValueError, match='healthy'):
+        healthy_baselines(x, [2, 2, 3], [900.0, 900.0, 900.0])
+
+
+def test_relative_diagnosis_separates_speed_dependent_classes_and_survives_the_model_file():
+    from bearing_health.anfis import Anfis
+    from bearing_health.diagnosis import DiagnosisConfig, cross_validate, predict_diagnosis, train_diagnosis
+    rng = np.random.default_rng(3)
+    x, g, rpm = _speed_dependent_classes(rng)
+    xt, gt, rpmt = _speed_dependent_classes(rng)
+    rel = DiagnosisConfig(n_mfs=2, inputs='relative')
+    net = train_diagnosis(x, g, rel, speed_rpm=rpm)
+    assert grading_errors(gt, predict_diagnosis(net, xt, rpmt)) == (0, 0)
+    again = Anfis.from_dict(json.loads(json.dumps(net.to_dict())))
+    np.testing.assert_allclose(predict_diagnosis(again, xt, rpmt), predict_diagnosis(net, xt, rpmt))
+    fa, fg = cross_validate(x, g, rpm, rel)
+    fa_abs, fg_abs = cross_validate(x, g, rpm, DiagnosisConfig(n_mfs=2))
+    assert fa + fg < fa_abs + fg_abs
+    with pytest.raises(ValueError, match='speed'):
+        train_diagnosis(x, g, rel)
+    with pytest.raises(ValueError, match='inputs'):
+        DiagnosisConfig(inputs='ratio')
+
+
+def test_a_relative_model_grades_only_against_a_learned_baseline():
+    from bearing_health.diagnosis import DiagnosisConfig, train_diagnosis
+    x, g, rpm = _speed_dependent_classes(np.random.default_rng(4))
+    model = HealthModel(train_diagnosis(x, g, DiagnosisConfig(n_mfs=2, inputs='relative'), speed_rpm=rpm))
+    assert model.relative and not HealthModel(train_diagnosis(x, g)).relative
+    healthy = x[(g == 1) & (rpm == 1800.0)].mean(axis=0)
+    base = dict(zip(('nie', 'cd', 'macw'), healthy))
+    large = 2.2 * healthy                                  # grade 3 at any speed
+    assert model.grade(*large) is None                      # no baseline learned yet
+    assert model.grade(*large, baseline={**base, 'cd': float('nan')}) is None
+    assert grade_to_level(model.grade(*large, baseline=base)) == 3
+    assert grade_to_level(model.grade(*healthy, baseline=base)) == 1

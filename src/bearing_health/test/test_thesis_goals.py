@@ -37,16 +37,25 @@ def prog():
     'Measured 10 false alarms / 40 false gradings of 400 (10 s windows; goal 0 / <= 5; thesis '
     '0 / 10): the simulated NIE is speed dependent (2.9 at 900 rpm, 1.7 at 1800 rpm) and MACW '
     'scatters with a std of 7-18 around medians of 8-22 within one cell, so [NIE, CD, MACW] do '
-    'not separate the classes.'))
+    'not separate the classes on the indices as they are (relative to the healthy baseline at '
+    'the speed they do: next test).'))
 def test_table_6_2_anfis_goal(t62):
     assert t62['ANFIS']['false_alarms'] == 0 and t62['ANFIS']['false_gradings'] <= 5
 
 
-def test_table_6_2_anfis_beats_mlp_and_rbf(t62):
+def test_table_6_2_anfis_goal_on_baseline_relative_indices(t62):
+    # The same goal with each index divided by the healthy training mean at its speed
+    # (configuration chosen by cross-validation inside the training vectors).
+    r = t62['ANFIS, relative']
+    assert r['false_alarms'] == 0 and r['false_gradings'] <= 5
+
+
+@pytest.mark.parametrize('suffix', ['', ', relative'])
+def test_table_6_2_anfis_beats_mlp_and_rbf(t62, suffix):
     # Table 6.2: ANFIS makes fewer errors than MLP (0 + 29) and RBF (36 + 25)
-    a = t62['ANFIS']['false_alarms'] + t62['ANFIS']['false_gradings']
+    a = t62['ANFIS' + suffix]['false_alarms'] + t62['ANFIS' + suffix]['false_gradings']
     for other in ('MLP', 'RBF'):
-        assert a < t62[other]['false_alarms'] + t62[other]['false_gradings']
+        assert a < t62[other + suffix]['false_alarms'] + t62[other + suffix]['false_gradings']
 
 
 @pytest.mark.parametrize('index, goal', [

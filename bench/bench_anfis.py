@@ -70,6 +70,12 @@ def train_hybrid(x, y):
     return train_diagnosis(x, y, DiagnosisConfig())
 
 
+def train_relative(x, y, rpm):
+    """The packaged model's configuration: baseline-relative inputs, 3 bells per input (27 rules)."""
+    from bearing_health.diagnosis import DiagnosisConfig, train_diagnosis
+    return train_diagnosis(x, y, DiagnosisConfig(n_mfs=3, inputs='relative'), speed_rpm=rpm)
+
+
 def train_gd(x, y):
     """The same network (3 inputs x 2 bells, 20 epochs) by plain gradient descent."""
     from bearing_health.anfis import Anfis, AnfisConfig
@@ -135,6 +141,11 @@ def main(argv=None):
     gd_t, gd = timed(lambda: train_gd(x, y), repeats)
     res['train_hybrid'] = {**hy_t, 'test_errors': errors(hy, xt, yt), 'train_errors': errors(hy, x, y)}
     res['train_gd'] = {**gd_t, 'test_errors': errors(gd, xt, yt), 'train_errors': errors(gd, x, y)}
+    rpm, rpmt = data['speed_rpm'][tr], data['speed_rpm'][~tr]
+    rel_t, rel = timed(lambda: train_relative(x, y, rpm), repeats)
+    from bearing_health.diagnosis import grading_errors, predict_diagnosis
+    fa, fg = grading_errors(yt, predict_diagnosis(rel, xt, rpmt))
+    res['train_relative'] = {**rel_t, 'test_errors': {'false_alarms': fa, 'false_gradings': fg, 'n': int(len(yt))}}
     res['ratio_gd_over_hybrid'] = ratio(gd_t, hy_t)
     res['thesis_train_s'] = THESIS_TRAIN_S
     res['ratio_thesis_over_hybrid'] = THESIS_TRAIN_S / hy_t['median_s']
@@ -153,6 +164,9 @@ def main(argv=None):
           f'{h["test_errors"]["false_gradings"]} false gradings of {n}')
     print(f'  plain GD (peer)    {fmt_range(g, ".4f")}  test: {g["test_errors"]["false_alarms"]} false alarms, '
           f'{g["test_errors"]["false_gradings"]} false gradings of {n}')
+    rl = res['train_relative']
+    print(f'  relative, 3 bells  {fmt_range(rl, ".4f")}  test: {rl["test_errors"]["false_alarms"]} false alarms, '
+          f'{rl["test_errors"]["false_gradings"]} false gradings of {n}')
     r = res['ratio_gd_over_hybrid']
     print(f'  GD / hybrid time {r["median"]:.2f} [{r["min"]:.2f}–{r["max"]:.2f}]; thesis 1.2 s / hybrid '
           f'{res["ratio_thesis_over_hybrid"]:.0f}x')

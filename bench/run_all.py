@@ -148,6 +148,13 @@ def anfis_rows(res):
          'ratio': f'GD/hybrid {_r(res["ratio_gd_over_hybrid"], ".2f")}; thesis/ours '
                   f'{res["ratio_thesis_over_hybrid"]:.0f}',
          'goal': '≤ 0.3 s', 'met': _met(hy['median_s'] <= 0.3)},
+        *([{'item': '3 ANFIS', 'figure': 'training, baseline-relative inputs, 3 bells per input (27 rules; the '
+                                           'packaged model), 20 epochs, s',
+            'measured': _r(res['train_relative'], '.4f'),
+            'peer': f'test errors {res["train_relative"]["test_errors"]["false_alarms"]} + '
+                    f'{res["train_relative"]["test_errors"]["false_gradings"]}',
+            'ratio': '', 'goal': '≤ 0.3 s', 'met': _met(res['train_relative']['median_s'] <= 0.3)}]
+          if 'train_relative' in res else []),
         {'item': '3 ANFIS', 'figure': f'test errors ({te_h["n"]} vectors): false alarms + false gradings',
          'measured': f'hybrid {te_h["false_alarms"]} + {te_h["false_gradings"]}',
          'peer': f'plain GD {te_g["false_alarms"]} + {te_g["false_gradings"]}', 'ratio': '', 'goal': '', 'met': ''},

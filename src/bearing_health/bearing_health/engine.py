@@ -61,6 +61,10 @@ class EngineConfig:
         Folder of the persisted state; ``None`` keeps the state in memory only.
     use_grade : bool
         Combine the diagnosis ANFIS grade with the rules.
+    grade_margin : float
+        The grade is used up to this fraction of each input's training span outside the
+        model's training box (a bearing a little worse than any training example must
+        not lose its grade; far outside, the network would be extrapolating).
     use_forecast : bool
         Apply the rules to the one-step forecasts too.
     kalman_rel_meas_std, kalman_rel_accel_std : float
@@ -76,9 +80,14 @@ class EngineConfig:
     debounce_windows: int = 3
     state_dir: str | None = None
     use_grade: bool = True
+    grade_margin: float = 0.1
     use_forecast: bool = True
     kalman_rel_meas_std: float = 0.05
     kalman_rel_accel_std: float = 1e-7
+
+    def __post_init__(self):
+        if not (math.isfinite(self.grade_margin) and self.grade_margin >= 0):
+            raise ValueError(f'grade_margin must be a finite fraction >= 0, got {self.grade_margin}')
 
 
 @dataclass(frozen=True)
@@ -303,7 +312,8 @@ class HealthEngine:
         if fcond is not None and fcond > raw and raw < Condition.WARNING:
             raw, by_forecast = Condition.WARNING, True
         # 4. diagnosis grade inside its training domain
-        grade = (self.model.grade(vals['nie'], vals['cd'], vals['macw'], bearing=cfg.bearing,
+        grade = (self.model.grade(vals['nie'], vals['cd'], vals['macw'], margin=cfg.grade_margin,
+                                  bearing=cfg.bearing,
                                   speed_rpm=float(indices.get('speed_rpm', math.nan)),
                                   window_s=float(indices.get('window_s', math.nan)), baseline=normal)
                  if cfg.use_grade else None)

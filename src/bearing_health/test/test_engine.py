@@ -139,3 +139,9 @@ def test_a_fractional_status_code_is_not_taken_for_ok():
     e = HealthEngine(EngineConfig(bearing_id='b'), None)
     rep = e.update({'status': 0.5, 'nie': 1.0, 'cd': 8.0, 'macw': 1.0, 'window_end_s': 10.0}).report
     assert rep.level == Level.WARN and rep.message.startswith('Sensor fault'), rep.message
+
+
+@pytest.mark.parametrize('margin', [-0.1, float('nan'), float('inf')])
+def test_engine_config_rejects_a_bad_grade_margin(margin):
+    with pytest.raises(ValueError, match='grade_margin'):
+        EngineConfig(grade_margin=margin)

@@ -164,4 +164,6 @@ def test_train_writes_a_small_loadable_model(tmp_path):
     assert main(['--out', str(out)]) == 0
     assert out.stat().st_size < 10_000              # the brief: a few kB of JSON
     m = HealthModel.load(out)
-    assert m.diagnosis.n_rules == 8 and m.forecaster.relative and m.forecaster.delta
+    # 3 inputs x the functions per input that cross-validation chose (2 or 3)
+    assert m.diagnosis.n_rules in (8, 27) and m.forecaster.relative and m.forecaster.delta
+    assert m.metadata["diagnosis"]["inputs"] in ("absolute", "relative")

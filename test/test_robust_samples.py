@@ -292,12 +292,14 @@ def test_running_nodes_name_nan_flatline_and_wrong_frame_in_the_health_status(tm
         p.start('health', {'state_dir': str(tmp_path), 'debounce_windows': 1, 'stale_after_s': 120.0})
         p.start('features', {'window_s': win, 'frame_id': 'bearing_housing'})
         assert p.nodes['features'].wait_for_output('waiting for', 90), p.logs()
-        # The first window's index vector is volatile: publish only once features -> health
-        # (and the monitor) are matched, or a slow discovery drops it and shifts every message.
+        # The first window's index vector and its verdict are volatile: publish only once
+        # features -> health -> monitor are matched, or a slow discovery drops one and shifts
+        # every message after it.
         graph = p.monitor.node
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline and not (graph.count_publishers('bearing/indices') >= 1
-                                                    and graph.count_subscribers('bearing/indices') >= 2):
+                                                    and graph.count_subscribers('bearing/indices') >= 2
+                                                    and graph.count_publishers('bearing/health') >= 1):
             time.sleep(0.1)
         time.sleep(1.0)
         _publish_stream(p.monitor, [(clean(), None), (nan, None), (flat, None), (clean(), 'other_sensor'),

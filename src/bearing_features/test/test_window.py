@@ -1,8 +1,10 @@
 """Window assembler: windows from stamps and the data-quality verdicts (issue 4, item 13)."""
 
+import math
+
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from bearing_msgs_py.schema import WindowStatus
@@ -125,7 +127,10 @@ def test_duplicate_and_out_of_order_stamps_are_dropped_and_flagged(fs, seed, cut
 @given(fs=fs_st, seed=st.integers(0, 10_000), cuts=st.lists(st.integers(0, 40_000), max_size=8),
        loop_at=st.floats(1.2, 2.8))
 def test_backwards_time_jump_restarts(fs, seed, cuts, loop_at):
-    # A bag looping: the stream starts over from its first stamp.
+    # A bag looping: the stream starts over from its first stamp, partway through a
+    # window (_clean adds two samples, so a loop within 3 periods of a window's end
+    # completes that window: hypothesis found loop_at = 1.992 at 200 Hz).
+    assume(loop_at - math.floor(loop_at) < 1.0 - 3.0 / fs)
     t1, x1 = _clean(fs, loop_at, seed, t0=100.0)
     t2, x2 = _clean(fs, 2.0 , seed + 1, t0=100.0)
     t, x = np.concatenate((t1, t2)), np.concatenate((x1, x2))

@@ -349,7 +349,12 @@ class HealthEngine:
         values['rules_fired'] = ','.join(str(r) for r in meas.rules)
         values['rules_condition'] = LEVEL_WORDS[Level(int(meas.condition))]
         values['forecast_condition'] = LEVEL_WORDS[Level(int(fcond))] if fcond is not None else 'n/a'
-        values['diagnosis_grade'] = _fmt(grade, 3) if grade is not None else 'n/a (outside model domain)'
+        if grade is not None:
+            values['diagnosis_grade'] = _fmt(grade, 3)
+        elif self.model.relative and normal is None:
+            values['diagnosis_grade'] = 'n/a (learning baseline)'
+        else:
+            values['diagnosis_grade'] = 'n/a (outside model domain)'
         values['diagnosis_level'] = LEVEL_WORDS[Level(int(cond))]
         values['raw_level'] = LEVEL_WORDS[Level(int(raw))]
         values['threshold_mode'] = cfg.thresholds.mode

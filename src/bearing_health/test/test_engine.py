@@ -145,3 +145,18 @@ def test_a_fractional_status_code_is_not_taken_for_ok():
 def test_engine_config_rejects_a_bad_grade_margin(margin):
     with pytest.raises(ValueError, match='grade_margin'):
         EngineConfig(grade_margin=margin)
+
+
+def test_a_relative_model_says_it_is_learning_the_baseline():
+    from bearing_health.model import HealthModel
+    model = HealthModel.load()                      # the packaged model grades relative indices
+    assert model.relative
+    e = HealthEngine(EngineConfig(baseline_s=300.0, debounce_windows=1), model)
+    v = dict(window_s=10.0, speed_rpm=1500.0)
+    r = e.update(_vec(2.2, 1.6, 9.0, 0.0, **v))
+    assert r.report.values['diagnosis_grade'] == 'n/a (learning baseline)'
+    for i in range(1, 5):
+        e.update(_vec(2.2, 1.6, 9.0, 100.0 * i, **v))
+    r = e.update(_vec(2.2, 1.6, 9.0, 500.0, **v))   # the healthy values themselves: grade ~1
+    assert r.grade is not None and r.report.values['diagnosis_grade'] != 'n/a (learning baseline)'
+    assert round(r.grade) == 1

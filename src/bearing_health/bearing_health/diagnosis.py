@@ -20,6 +20,9 @@ from .anfis import Anfis, AnfisConfig
 from .model import DIAGNOSIS_INPUTS, grade_to_level
 
 
+INPUT_MODES = ('absolute', 'relative')
+
+
 @dataclass(frozen=True)
 class DiagnosisConfig:
     """ANFIS of the diagnosis: 3 inputs x ``n_mfs`` bells, ``epochs`` (thesis: 20).
@@ -40,9 +43,6 @@ class DiagnosisConfig:
     def __post_init__(self):
         if self.inputs not in INPUT_MODES:
             raise ValueError(f'inputs must be one of {INPUT_MODES}, got {self.inputs!r}')
-
-
-INPUT_MODES = ('absolute', 'relative')
 
 
 def healthy_baselines(x, grade, speed_rpm):

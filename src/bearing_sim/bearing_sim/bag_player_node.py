@@ -13,6 +13,7 @@ import threading
 import time
 
 import rclpy
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -157,7 +158,6 @@ def main(argv=None):
         # Let reliable subscribers fetch the last samples before the writers vanish: wait
         # until every sample is acknowledged (a subscriber behind by seconds after a fast
         # playback lost the tail with a fixed 1 s), at most 60 s.
-        from rclpy.duration import Duration
         end = time.monotonic() + 60.0
         for pub in node._pubs.values():
             if not pub.wait_for_all_acked(Duration(seconds=max(0.1, end - time.monotonic()))):

@@ -27,7 +27,7 @@ from bearing_msgs_py.schema import CORE_INDEX_NAMES, LOCATION_TEXT, STATUS_TEXT,
 
 from .baseline import Baseline, update_baseline
 from .model import HealthModel, grade_to_level
-from .prognosis import KalmanConfig, KalmanTrend
+from .prognosis import KalmanConfig, KalmanTrend, Rul
 from .rules import (INDEX_KEYS, Condition, DebounceState, RuleResult, ThresholdConfig, apply_rules, debounce,
                     thresholds_for)
 from .state import load_state, quarantine, save_state
@@ -67,6 +67,12 @@ class EngineConfig:
         not lose its grade; far outside, the network would be extrapolating).
     use_forecast : bool
         Apply the rules to the one-step forecasts too.
+    trend_windows : int
+        Accepted windows averaged into one step of the trend and the forecasts (1: every
+        window is a step, as the thesis). The mean of k windows has about 1/k of their
+        variance, and the one-step forecast error of a noisy index cannot be below its
+        scatter (docs/bearing_health.md: averaged cases); the measured-index rules and
+        the grade still act on every window.
     kalman_rel_meas_std, kalman_rel_accel_std : float
         Kalman noise as fractions of the first value of each index (per s^2 for the
         acceleration), so one setting fits indices of different scales.
@@ -82,12 +88,15 @@ class EngineConfig:
     use_grade: bool = True
     grade_margin: float = 0.1
     use_forecast: bool = True
+    trend_windows: int = 1
     kalman_rel_meas_std: float = 0.05
     kalman_rel_accel_std: float = 1e-7
 
     def __post_init__(self):
         if not (math.isfinite(self.grade_margin) and self.grade_margin >= 0):
             raise ValueError(f'grade_margin must be a finite fraction >= 0, got {self.grade_margin}')
+        if not (isinstance(self.trend_windows, int) and self.trend_windows >= 1):
+            raise ValueError(f'trend_windows must be an integer >= 1, got {self.trend_windows!r}')
 
 
 @dataclass(frozen=True)
@@ -135,6 +144,7 @@ class HealthEngine:
         self.debounce = DebounceState()
         self.last_level = None               # last published Level (int)
         self.history = {k: [] for k in INDEX_KEYS}
+        self.block = []                      # [t, nie, cd, macw] of the windows of the open trend step
         self.kalman = {}
         self.state_problem = None
         self.n_windows = 0
@@ -158,11 +168,15 @@ class HealthEngine:
             self.debounce = DebounceState(**p['debounce'])
             self.last_level = p.get('last_level')
             self.history = {k: [float(v) for v in p.get('history', {}).get(k, [])][-3:] for k in INDEX_KEYS}
+            self.block = [[float(v) for v in row] for row in p.get('block', [])]
+            if any(len(row) != 1 + len(INDEX_KEYS) for row in self.block):
+                raise ValueError('block rows must be [t, nie, cd, macw]')
             self.n_windows = int(p.get('n_windows', 0))
         except (KeyError, TypeError, ValueError) as exc:
             moved = quarantine(res.path)
             self.baseline, self.debounce, self.last_level = Baseline(), DebounceState(), None
             self.history = {k: [] for k in INDEX_KEYS}
+            self.block = []
             self.n_windows = 0
             self.state_problem = (f'state file content invalid ({type(exc).__name__}: {exc}); '
                                   f'moved aside to {moved.name}, learning afresh')
@@ -175,6 +189,7 @@ class HealthEngine:
                                 'count': self.debounce.count},
                    'last_level': self.last_level,
                    'history': {k: v[-3:] for k, v in self.history.items()},
+                   'block': self.block,
                    'n_windows': self.n_windows}
         save_state(self.config.state_dir, self.config.bearing_id, payload)
 
@@ -277,23 +292,32 @@ class HealthEngine:
         thr = thresholds_for(cfg.thresholds, normal)
         # time went backwards (a looping bag, a reset clock): the trend and the forecast
         # history restart instead of fitting a slope across the jump
-        if any(kf.t is not None and t < kf.t for kf in self.kalman.values()):
+        if (any(kf.t is not None and t < kf.t for kf in self.kalman.values())
+                or (self.block and t < self.block[-1][0])):
             self.kalman = {}
             self.history = {k: [] for k in INDEX_KEYS}
+            self.block = []
             values['time_jump'] = 'window time went backwards: trend restarted'
-        # Kalman trend (before the forecast of the next window)
-        self._dt = None
-        for k in INDEX_KEYS:
-            kf = self.kalman.get(k)
-            if kf is None:
-                scale = abs(vals[k]) or 1.0
-                kf = KalmanTrend(KalmanConfig(measurement_std=cfg.kalman_rel_meas_std * scale,
-                                              accel_std=cfg.kalman_rel_accel_std * scale))
-                self.kalman[k] = kf
-            if kf.t is not None:
-                self._dt = max(t - kf.t, 0.0)
-            kf.update(t, vals[k])
-            self.history[k] = (self.history[k] + [vals[k]])[-3:]
+        # Kalman trend and forecast history, one step per trend_windows windows
+        self.block.append([t] + [vals[k] for k in INDEX_KEYS])
+        if len(self.block) >= cfg.trend_windows:
+            step = [sum(col) / len(self.block) for col in zip(*self.block)]
+            t_step, step_vals = step[0], dict(zip(INDEX_KEYS, step[1:]))
+            self.block = []
+            self._dt = None
+            for k in INDEX_KEYS:
+                kf = self.kalman.get(k)
+                if kf is None:
+                    scale = abs(step_vals[k]) or 1.0
+                    kf = KalmanTrend(KalmanConfig(measurement_std=cfg.kalman_rel_meas_std * scale,
+                                                  accel_std=cfg.kalman_rel_accel_std * scale))
+                    self.kalman[k] = kf
+                if kf.t is not None:
+                    self._dt = max(t_step - kf.t, 0.0)
+                kf.update(t_step, step_vals[k])
+                self.history[k] = (self.history[k] + [step_vals[k]])[-3:]
+        if cfg.trend_windows > 1:
+            values['trend_step'] = f'{len(self.block)} of {cfg.trend_windows} windows'
         # 3. rules on measured and forecast indices
         # in relative mode there is no threshold before the baseline is learned: no rule verdict yet
         learning = cfg.thresholds.mode == 'relative' and normal is None
@@ -332,9 +356,13 @@ class HealthEngine:
             values[f'{k}_threshold'] = ('n/a (learning baseline)' if learning else
                                         ('< ' if DIRECTION[k] < 0 else '> ') + _fmt(getattr(thr, k), 4))
             values[f'{k}_forecast'] = _fmt(forecasts[k], 4) + (f' ({f_src[k]})' if f_src[k] else '')
-            level_k, slope_k = self.kalman[k].state()
-            values[f'{k}_trend'] = f'{_fmt(level_k, 4)} ({_fmt(slope_k * 3600.0, 3)}/h)'
-        ruls = {k: self.kalman[k].time_to_threshold(getattr(thr, k), DIRECTION[k]) for k in INDEX_KEYS}
+            if k in self.kalman:
+                level_k, slope_k = self.kalman[k].state()
+                values[f'{k}_trend'] = f'{_fmt(level_k, 4)} ({_fmt(slope_k * 3600.0, 3)}/h)'
+            else:
+                values[f'{k}_trend'] = 'n/a (first trend step not complete)'
+        ruls = {k: (self.kalman[k].time_to_threshold(getattr(thr, k), DIRECTION[k]) if k in self.kalman
+                    else Rul(math.inf, math.inf)) for k in INDEX_KEYS}
         worst = max(INDEX_KEYS, key=lambda k: ruls[k].mean_s)       # Damage needs all three (Rule 1)
         first = min(INDEX_KEYS, key=lambda k: ruls[k].mean_s)
         values['rul_s'] = _fmt(ruls[worst].mean_s, 4)
@@ -392,7 +420,8 @@ class HealthEngine:
             if by_forecast and not (meas.nie_high or meas.cd_low or meas.macw_high):
                 fk = [LABEL[k] for k in INDEX_KEYS
                       if forecasts[k] is not None and (forecasts[k] - getattr(thr, k)) * DIRECTION[k] > 0]
-                msg = f'{head} — forecast: {", ".join(fk)} will cross the limit next window'
+                when = 'next window' if cfg.trend_windows == 1 else f'within {cfg.trend_windows} windows'
+                msg = f'{head} — forecast: {", ".join(fk)} will cross the limit {when}'
             if by_grade:
                 kind = {2: 'small damage', 3: 'large damage'}.get(grade_to_level(grade), '')
                 msg += f'; ANFIS grade {grade:.2f} ({kind})'

@@ -51,6 +51,9 @@ class HealthNode(Node):
         d('debounce_windows', 3, ParameterDescriptor(
             description='Windows a new level must persist before it is entered or left',
             integer_range=[IntegerRange(from_value=1, to_value=1000, step=1)]))
+        d('trend_windows', 1, ParameterDescriptor(
+            description='Windows averaged into one step of the trend and the forecasts (1 = every window)',
+            integer_range=[IntegerRange(from_value=1, to_value=1000, step=1)]))
         d('threshold_mode', 'absolute', ParameterDescriptor(
             description="'absolute' (thesis T_N=2.1, T_C=6, T_M=2.4) or 'relative' (3x normal NIE/MACW, "
                         "6/8.1 x normal CD)"))
@@ -63,8 +66,8 @@ class HealthNode(Node):
             description=f"Trained model JSON ('' = the installed {DEFAULT_MODEL}, 'none' = rules only)",
             read_only=True))
         problems = self._validate({p: self.get_parameter(p).value for p in
-                                   ('stale_after_s', 'debounce_windows', 'threshold_mode', 'baseline_s',
-                                    'bearing_id')})
+                                   ('stale_after_s', 'debounce_windows', 'trend_windows', 'threshold_mode',
+                                    'baseline_s', 'bearing_id')})
         if problems:
             raise ValueError('; '.join(problems))
         self.add_on_set_parameters_callback(self._on_set_parameters)
@@ -102,6 +105,8 @@ class HealthNode(Node):
             problems.append(f'stale_after_s must be a positive number of seconds, got {p["stale_after_s"]!r}')
         if 'debounce_windows' in p and not (isinstance(p['debounce_windows'], int) and p['debounce_windows'] >= 1):
             problems.append(f'debounce_windows must be an integer >= 1, got {p["debounce_windows"]!r}')
+        if 'trend_windows' in p and not (isinstance(p['trend_windows'], int) and p['trend_windows'] >= 1):
+            problems.append(f'trend_windows must be an integer >= 1, got {p["trend_windows"]!r}')
         if 'threshold_mode' in p and p['threshold_mode'] not in THRESHOLD_MODES:
             problems.append(f'threshold_mode must be one of {THRESHOLD_MODES}, got {p["threshold_mode"]!r}')
         if 'baseline_s' in p and not (isinstance(p['baseline_s'], float) and math.isfinite(p['baseline_s'])
@@ -122,6 +127,8 @@ class HealthNode(Node):
                 cfg = replace(cfg, thresholds=replace(cfg.thresholds, mode=changes['threshold_mode']))
             if 'debounce_windows' in changes:
                 cfg = replace(cfg, debounce_windows=int(changes['debounce_windows']))
+            if 'trend_windows' in changes:
+                cfg = replace(cfg, trend_windows=int(changes['trend_windows']))
             if 'baseline_s' in changes:
                 cfg = replace(cfg, baseline_s=float(changes['baseline_s']))
             if 'hardware_id' in changes:
@@ -141,7 +148,8 @@ class HealthNode(Node):
         return EngineConfig(bearing_id=str(g('bearing_id')), hardware_id=str(g('hardware_id')),
                             bearing=str(g('bearing')) or None,
                             thresholds=ThresholdConfig(mode=g('threshold_mode')), baseline_s=float(g('baseline_s')),
-                            debounce_windows=int(g('debounce_windows')), state_dir=state_dir)
+                            debounce_windows=int(g('debounce_windows')), trend_windows=int(g('trend_windows')),
+                            state_dir=state_dir)
 
     def _load_model(self, path):
         if path == 'none':

@@ -7,6 +7,7 @@
     bearing: SKF 6204
     stale_after_s: 30.0
     debounce_windows: 3
+    trend_windows: 1      # windows averaged into one trend/forecast step
     threshold_mode: relative
     baseline_s: 1800.0
     model_path: ""        # "" = the installed health_model.json, "none" = rules only

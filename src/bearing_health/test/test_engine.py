@@ -160,3 +160,54 @@ def test_a_relative_model_says_it_is_learning_the_baseline():
     r = e.update(_vec(2.2, 1.6, 9.0, 500.0, **v))   # the healthy values themselves: grade ~1
     assert r.grade is not None and r.report.values['diagnosis_grade'] != 'n/a (learning baseline)'
     assert round(r.grade) == 1
+
+
+@pytest.mark.parametrize('k', [0, -1, 2.0])
+def test_engine_config_rejects_a_bad_trend_step(k):
+    with pytest.raises(ValueError, match='trend_windows'):
+        EngineConfig(trend_windows=k)
+
+
+def test_trend_steps_are_means_of_k_windows_and_survive_a_restart(tmp_path):
+    cfg = EngineConfig(bearing_id='b9', state_dir=str(tmp_path), trend_windows=3, baseline_s=0.0)
+    e = HealthEngine(cfg)
+    r = e.update(_vec(0.6, 8.0, 0.7, 0.0))
+    assert e.history['nie'] == [] and r.report.values['trend_step'] == '1 of 3 windows'
+    assert r.report.values['nie_trend'].startswith('n/a')
+    e.update(_vec(0.9, 8.3, 0.9, 10.0))
+    e2 = HealthEngine(cfg)                  # restart with the step two windows in
+    r = e2.update(_vec(0.9, 8.6, 1.1, 20.0))
+    assert r.report.values['trend_step'] == '0 of 3 windows'
+    assert e2.history['nie'] == [pytest.approx(0.8)] and e2.history['cd'] == [pytest.approx(8.3)]
+    assert e2.kalman['macw'].t == pytest.approx(10.0)      # the step's mean time
+    # the next two windows leave the trend where it was, the third makes step 2
+    e2.update(_vec(3.0, 8.0, 0.7, 30.0))
+    e2.update(_vec(3.0, 8.0, 0.7, 40.0))
+    assert e2.history['nie'] == [pytest.approx(0.8)]
+    e2.update(_vec(3.0, 8.0, 0.7, 50.0))
+    assert e2.history['nie'] == [pytest.approx(0.8), pytest.approx(3.0)]
+
+
+def test_averaged_trend_steps_forecast_a_noisy_ramp_better():
+    # A slowly rising CD with 8 % window-to-window scatter (about the simulated CD's,
+    # docs/bearing_health.md). The packaged ANFIS forecaster works on the last three steps;
+    # from means of 6 windows it misses the true next step by less than from single windows.
+    from bearing_health.model import HealthModel
+    model = HealthModel.load()
+    rng = np.random.default_rng(3)
+    n = 1800
+    t = 10.0 * np.arange(n)
+    truth = 2.0 + 1e-5 * t
+    cd = truth * (1 + 0.08 * rng.standard_normal(n))
+    errs = {}
+    for k in (1, 6):
+        e = HealthEngine(EngineConfig(trend_windows=k, baseline_s=600.0, use_grade=False), model)
+        err = []
+        for i in range(n):
+            r = e.update(_vec(0.6, float(cd[i]), 0.7, float(t[i])))
+            if i > 120 and (i + 1) % k == 0 and i + k < n:
+                value, source = r.report.values['cd_forecast'].split()
+                assert source == '(anfis)'
+                err.append(float(value) - truth[i + 1:i + 1 + k].mean())
+        errs[k] = float(np.sqrt(np.mean(np.square(err))) / truth.mean())
+    assert errs[6] < 0.6 * errs[1], errs

@@ -244,30 +244,49 @@ def defect_size(test, t_min):
     return float(test.final_defect_mm * min(u, 1.0) ** test.growth_power)
 
 
-def run_to_damage(test, settings=SimSettings(noise_snr_db=30.0, radial_load_n=0.0)):
-    """Index series of one simulated life test, one window every ``period_min``.
+def run_to_damage(test, settings=SimSettings(noise_snr_db=30.0, radial_load_n=0.0), case_windows=1):
+    """Index series of one simulated life test, one case every ``period_min``.
+
+    Parameters
+    ----------
+    case_windows : int
+        Consecutive windows whose indices are averaged into one case (1: one window per
+        case, as the thesis's Table 7.3 reads). Averaging k windows of one record divides
+        the window-to-window variance of an index by about k, as the health engine's
+        ``trend_windows`` does for its forecasts.
 
     Returns
     -------
     dict of ndarray
-        ``t_s`` (n,), ``x`` (n, 3) [NIE, CD, MACW], ``defect_mm`` (n,), ``location`` (n,).
+        ``t_s`` (n,), ``x`` (n, 3) [NIE, CD, MACW] (case means), ``x_windows``
+        (n, case_windows, 3), ``defect_mm`` (n,), ``location`` (n,) (the most frequent
+        location code of the case's windows).
     """
     from bearing_sim.scenario import Scenario, simulate
 
+    if int(case_windows) != case_windows or case_windows < 1:
+        raise ValueError(f'case_windows must be a positive integer, got {case_windows}')
+    k = int(case_windows)
+
     def build():
         times = np.arange(0.0, test.span_min + 1e-9, test.period_min)
-        rows, sizes = [], []
+        cases, sizes = [], []
         for i, tm in enumerate(times):
             d = defect_size(test, tm)
             sc = Scenario(bearing=test.bearing, speed_rpm=test.speed_rpm, radial_load_n=1000.0 * test.load_kn,
                           fault=test.fault if d > 0 else 'none', defect_size_mm=d if d > 0 else None,
                           noise_snr_db=settings.noise_snr_db, seed=settings.seed * 100000 + i,
-                          sample_rate_hz=settings.sample_rate_hz, duration_s=settings.window_s)
+                          sample_rate_hz=settings.sample_rate_hz, duration_s=k * settings.window_s)
             _, acc = simulate(sc)
-            rows.append(_indices_of_record(acc, settings.sample_rate_hz, test.speed_rpm, test.bearing, 1,
-                                           settings.window_s, settings.axis)[0])
+            cases.append(_indices_of_record(acc, settings.sample_rate_hz, test.speed_rpm, test.bearing, k,
+                                            settings.window_s, settings.axis))
             sizes.append(d)
-        rows = np.asarray(rows)
-        return {'t_s': 60.0 * times, 'x': rows[:, :3], 'location': rows[:, 3], 'defect_mm': np.asarray(sizes)}
+        cases = np.asarray(cases)                      # (n, k, 4)
+        loc = [np.bincount(c[:, 3].astype(int)).argmax() if np.isfinite(c[:, 3]).all() else 0 for c in cases]
+        return {'t_s': 60.0 * times, 'x': cases[:, :, :3].mean(axis=1), 'x_windows': cases[:, :, :3],
+                'location': np.asarray(loc, dtype=float), 'defect_mm': np.asarray(sizes)}
 
-    return _cached('life_' + test.name.replace(' ', '').lower(), {**asdict(settings), **asdict(test)}, build)
+    key = {**asdict(settings), **asdict(test)}
+    if k > 1:
+        key['case_windows'] = k
+    return _cached('life_' + test.name.replace(' ', '').lower(), key, build)

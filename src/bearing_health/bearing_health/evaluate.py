@@ -48,6 +48,7 @@ THESIS_6_2 = {'MLP': (0, 29), 'RBF': (36, 25), 'ANFIS': (0, 10)}
 THESIS_7_3 = {'nie': {'error': (6, 11, 12, 12), 'fcp': (0, 1, 2, 2)},
               'cd': {'error': (3, 5, 4, 4), 'fcp': (0, 1, 0, 0)},
               'macw': {'error': (8, 9, 17, 12), 'fcp': (0, 1, 3, 1)}}
+AVERAGED_CASE_WINDOWS = 6     # 1 min of 10 s windows per 5-min case
 THESIS_7_4 = {'Test 2': (22, 0, 0, 100.0), 'Test 3': (56, 0, 1, 98.4), 'Test 4': (161, 1, 0, 99.3),
               'Test 5': (66, 0, 0, 100.0)}
 
@@ -125,15 +126,16 @@ def _baseline(t, x, baseline_s=1800.0):
     return {k: float(np.mean(x[m, i])) for i, k in enumerate(IDX)}
 
 
-def prognosis_tables(settings=SimSettings(radial_load_n=0.0), threshold_mode='relative'):
+def prognosis_tables(settings=SimSettings(radial_load_n=0.0), threshold_mode='relative', case_windows=1):
     """Tables 7.3 and 7.4 on the simulated life tests (train Test 1, test 2-5).
 
     Forecasters: ``anfis`` (raw values, as the thesis), ``anfis_rel`` (each series
     divided by its own 30-min normal value), ``kalman`` (constant-velocity trend) and
-    ``persistence`` (x_{t+1} = x_t, the naive reference).
+    ``persistence`` (x_{t+1} = x_t, the naive reference). Each case is the mean of
+    ``case_windows`` consecutive windows (:func:`~bearing_health.dataset.run_to_damage`).
     """
     tests = TABLE_7_1 + (SIM_6204_LIFE,)
-    runs = {t.name: run_to_damage(t, settings) for t in tests}
+    runs = {t.name: run_to_damage(t, settings, case_windows) for t in tests}
     train = runs['Test 1']
     tb = _baseline(train['t_s'], train['x'])
     t0 = time.perf_counter()
@@ -176,7 +178,8 @@ def prognosis_tables(settings=SimSettings(radial_load_n=0.0), threshold_mode='re
                 alarmed += int(actual > Condition.NORMAL)
             t74[test.name][name] = {'cases': n, 'missed': missed, 'false': false, 'measured_non_normal': alarmed,
                                     'efficiency': 100.0 * (1 - (missed + false) / max(n, 1))}
-    return {'table_7_3': t73, 'table_7_4': t74, 'forecaster_train_s': t_train, 'threshold_mode': threshold_mode}
+    return {'table_7_3': t73, 'table_7_4': t74, 'forecaster_train_s': t_train, 'threshold_mode': threshold_mode,
+            'case_windows': int(case_windows)}
 
 
 # ---------------------------------------------------------------------- engine runs
@@ -462,6 +465,45 @@ def render_markdown(res):
         a('Note: the thesis\'s Test 3 efficiency 98.4 % does not follow from its own 56 cases and 1 false alarm '
           '(55/56 = 98.2 %); Test 4 (160/161 = 99.4 %) is printed as 99.3 %.')
         a('')
+    pa = res.get('prognosis_avg')
+    if pa:
+        k_w = pa['case_windows']
+        a(f'## Tables 7.3 and 7.4 with averaged cases ({k_w} windows per case)')
+        a('')
+        a(f'The same life tests and forecasters, but each case is the mean of {k_w} consecutive 10 s windows '
+          f'({k_w * 10 / 60:g} min of signal every 5 min) instead of one window: the window-to-window scatter of '
+          'the indices, which sets the floor of every one-step forecast above, shrinks by about '
+          f'√{k_w}. The health node does the same with `trend_windows` (beyond the thesis, which does not say '
+          'how long each case\'s record was).')
+        a('')
+        a('| index | test | N | ANFIS-rel err RMS % | ANFIS-rel FCP % | Kalman err RMS % | Kalman FCP % | '
+          'persistence err RMS % | goal err % | thesis err % |')
+        a('|---|---|---|---|---|---|---|---|---|---|')
+        goals = {'nie': 6, 'cd': 4, 'macw': 8}
+        for k in IDX:
+            for j, (tn, row) in enumerate(pa['table_7_3'].items()):
+                r = row[k]
+                R, K, P = r['anfis_rel'], r['kalman'], r['persistence']
+                a(f'| {k.upper()} | {tn} | {r["n"]} | {R["error_rms"]:.1f} | {R["fcp"]:.1f} | {K["error_rms"]:.1f} | '
+                  f'{K["fcp"]:.1f} | {P["error_rms"]:.1f} | ≤ {goals[k]} | '
+                  f'{THESIS_7_3[k]["error"][j] if j < 4 else "—"} |')
+        a('')
+        a('| test | forecaster | cases | measured non-Normal | missed | false | efficiency % | thesis efficiency % |')
+        a('|---|---|---|---|---|---|---|---|')
+        for tn, rr in pa['table_7_4'].items():
+            th = THESIS_7_4.get(tn, ('—',) * 4)
+            for name, r in rr.items():
+                a(f'| {tn} | {name} | {r["cases"]} | {r["measured_non_normal"]} | {r["missed"]} | {r["false"]} | '
+                  f'{r["efficiency"]:.1f} | {th[3]} |')
+        a('')
+        met = {k: [tn for tn, row in pa['table_7_3'].items() if tn.startswith('Test')
+                   and row[k]['anfis_rel']['error_rms'] <= goals[k]] for k in IDX}
+        n_tests = sum(tn.startswith('Test') for tn in pa['table_7_3'])
+        vacuous = all(rr['anfis_rel']['measured_non_normal'] == 0 for rr in pa['table_7_4'].values())
+        a('Against the issue\'s goals (ANFIS-rel, Tests 2-5): ' + '; '.join(
+            f'{k.upper()} ≤ {goals[k]} % on {len(met[k])} of {n_tests} tests' for k in IDX)
+          + ('. No averaged case breaks a rule, so the Table 7.4 efficiency above is vacuous.' if vacuous else '.'))
+        a('')
     er = res.get('engine_sim')
     if er:
         a('## Run-to-damage through the HealthEngine (simulated)')
@@ -569,6 +611,9 @@ def run_all(window_s=10.0, real=True, model_path=None, log=print):
         + ', '.join(f'{k} {v["false_alarms"]}/{v["false_gradings"]}' for k, v in res['table_6_2']['rows'].items()))
     res['prognosis'] = prognosis_tables(SimSettings(window_s=window_s, radial_load_n=0.0))
     log(f'Tables 7.3/7.4 done ({time.perf_counter() - t0:.0f} s)')
+    res['prognosis_avg'] = prognosis_tables(SimSettings(window_s=window_s, radial_load_n=0.0),
+                                            case_windows=AVERAGED_CASE_WINDOWS)
+    log(f'Tables 7.3/7.4 on averaged cases done ({time.perf_counter() - t0:.0f} s)')
     try:
         model = HealthModel.load(model_path)
     except (OSError, ValueError) as exc:

@@ -33,6 +33,12 @@ def prog():
     return evaluate.prognosis_tables(SimSettings(radial_load_n=0.0))
 
 
+@pytest.fixture(scope='module')
+def prog_avg():
+    # each case the mean of 6 windows (first run: about 15 min to simulate them)
+    return evaluate.prognosis_tables(SimSettings(radial_load_n=0.0), case_windows=evaluate.AVERAGED_CASE_WINDOWS)
+
+
 @pytest.mark.xfail(strict=True, reason=(
     'Measured 10 false alarms / 40 false gradings of 400 (10 s windows; goal 0 / <= 5; thesis '
     '0 / 10): the simulated NIE is speed dependent (2.9 at 900 rpm, 1.7 at 1800 rpm) and MACW '
@@ -72,6 +78,50 @@ def test_table_7_3_forecasting_error_goal_rms_reading(prog, index, goal):
     for test, row in prog['table_7_3'].items():
         if test.startswith('Test'):
             assert row[index]['anfis_rel']['error_rms'] <= goal, (test, row[index]['anfis_rel'])
+
+
+@pytest.mark.parametrize('index, goal', [
+    ('nie', 6.0),
+    pytest.param('cd', 4.0, marks=pytest.mark.xfail(strict=True, reason=(
+        'Cases of 6 windows: CD one-step RMS error 3.7 % (Test 4) but 4.8-6.5 % on Tests 2, 3, 5 and '
+        'the SKF 6204 life (persistence 3.7-6.4 %, Kalman 2.9-7.0 %): halved from single windows, '
+        'still above the goal where the simulated CD scatters between records.'))),
+    pytest.param('macw', 8.0, marks=pytest.mark.xfail(strict=True, reason=(
+        'Cases of 6 windows: MACW one-step RMS error 1.6 % (Test 2, no defect) and 12.5-27 % once a '
+        'defect exists (persistence 11.6-28.7 %).'))),
+])
+def test_table_7_3_forecasting_error_goal_on_averaged_cases(prog_avg, index, goal):
+    for test, row in prog_avg['table_7_3'].items():
+        if test.startswith('Test'):
+            assert row[index]['anfis_rel']['error_rms'] <= goal, (test, row[index]['anfis_rel'])
+
+
+def test_averaging_cases_lowers_the_forecast_error_floor(prog, prog_avg):
+    # the mean of 6 windows has less scatter: persistence and the ANFIS-rel error fall for CD and MACW
+    # on every defect test (about 1/sqrt(6) for independent windows; the windows of one record are not)
+    for test in ('Test 3', 'Test 4', 'Test 5', 'SKF 6204 life'):
+        for k in ('cd', 'macw'):
+            one, avg = prog['table_7_3'][test][k], prog_avg['table_7_3'][test][k]
+            assert avg['persistence']['error_rms'] < 0.9 * one['persistence']['error_rms'], (test, k)
+            assert avg['anfis_rel']['error_rms'] < one['anfis_rel']['error_rms'], (test, k)
+
+
+def test_fcp_goal_on_averaged_cases(prog_avg):
+    # issue 5: FCP <= 1 % (thesis ANFIS 0-3 %)
+    for test, row in prog_avg['table_7_3'].items():
+        for k in ('nie', 'cd', 'macw'):
+            assert row[k]['anfis_rel']['fcp'] <= 1.0, (test, k, row[k]['anfis_rel'])
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    'Cases of 6 windows: the averaged indices never break Rules 1-5 on any simulated life test '
+    '(measured non-Normal 0 of 24-163 cases), so the 100 % efficiency there is vacuous; the single-'
+    'window MACW spikes that crossed 3x normal are averaged away.'))
+def test_table_7_4_efficiency_goal_non_vacuous_on_averaged_cases(prog_avg):
+    for test, rows in prog_avg['table_7_4'].items():
+        r = rows['anfis_rel']
+        assert r['measured_non_normal'] > 0, test
+        assert r['efficiency'] >= 99.0, (test, r)
 
 
 @pytest.mark.xfail(strict=True, reason=(

@@ -7,10 +7,8 @@ status is transient-local so that a late ``ros2 topic echo`` sees the current st
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 # Deep enough for a publish burst plus several seconds of a starved subscriber on a
-# loaded machine (150000 samples: 25 s at 6 kHz, 6 s at 24 kHz); reliable KEEP_LAST drops
-# beyond it. 50000 (2 s at 24 kHz) left the 24 kHz simulator 18 s behind in a full
-# benchmark run; the history costs memory only while samples are unacknowledged.
-SAMPLES_DEPTH = 150000
+# loaded machine (50000 samples: 8 s at 6 kHz, 2 s at 24 kHz); reliable KEEP_LAST drops beyond it.
+SAMPLES_DEPTH = 50000
 
 SAMPLES_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=SAMPLES_DEPTH,

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Every benchmark figure of issue 7 in one command: one table, one JSON.
 
-    python bench/run_all.py [--quick] [--out out/bench.json] [--only sim features anfis pipeline]
+    python bench/run_all.py [--quick] [--out out/bench.json] [--only sim features anfis dds pipeline]
 
 (``./dev bench`` runs this after installing requirements/bench.txt and building.) Each
 part runs as its own process with ``--out`` JSON, so one part's JIT caches and memory
@@ -10,6 +10,7 @@ do not touch another's, and a part that fails is reported without ending the oth
 * ``sim``      bench/bench_sim.py       simulator vs scipy solve_ivp RK45 at matched accuracy
 * ``features`` bench/bench_features.py  indices per 10 s window; CD vs nolds.corr_dim; LLE vs nolds.lyap_r
 * ``anfis``    bench/bench_anfis.py     diagnosis ANFIS training (hybrid vs plain GD) and inference
+* ``dds``      bench/bench_dds.py       a bare publisher's CPU per sample message, reliable vs best effort
 * ``pipeline`` bench/pipeline.py        the three nodes as processes at 6/12/24 kHz; bearings per machine
 
 The collected JSON (default ``out/bench.json``, out/ is git-ignored) holds the machine
@@ -37,6 +38,7 @@ PARTS = {
                                  '--ivp-repeats', '2', '--acc-duration', '0.25']),
     'features': ('bench_features.py', ['--repeats', '7'], ['--repeats', '2']),
     'anfis': ('bench_anfis.py', [], ['--quick']),
+    'dds': ('bench_dds.py', [], ['--repeats', '1', '--seconds', '5']),
     'pipeline': ('pipeline.py', [], ['--quick']),
 }
 
@@ -222,7 +224,17 @@ def pipeline_rows(res):
     return rows
 
 
-BUILDERS = {'sim': sim_rows, 'features': features_rows, 'anfis': anfis_rows, 'pipeline': pipeline_rows}
+def dds_rows(res):
+    per, rate = res['us_per_message'], res['args']['rate']
+    return [{'item': '4 pipeline',
+             'figure': f'one sample message, bare rclpy publisher → 1 subscriber at {rate / 1e3:g} kHz: publisher '
+                       'process CPU, µs (reliable, the contract)',
+             'measured': _r(per['reliable'], '.1f'), 'peer': f'best effort, same depth: {_r(per["best_effort"], ".1f")}',
+             'ratio': 'reliable/best effort ' + _r(res['reliable_over_best_effort'], '.1f'), 'goal': '', 'met': ''}]
+
+
+BUILDERS = {'sim': sim_rows, 'features': features_rows, 'anfis': anfis_rows, 'dds': dds_rows,
+            'pipeline': pipeline_rows}
 COLS = ('item', 'figure', 'measured', 'peer', 'ratio', 'goal', 'met')
 HEAD = ('item', 'figure', 'measured: median [min–max]', 'peer, same run', 'ours × faster than peer', 'goal', 'met')
 

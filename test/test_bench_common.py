@@ -1,4 +1,4 @@
-"""bench/common.py: the statistics every benchmark figure is reported with (no timing asserted)."""
+"""bench/: the statistics every benchmark figure is reported with, and the DDS part's counts (no timing asserted)."""
 
 import json
 import math
@@ -8,7 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'bench'))
+BENCH = Path(__file__).resolve().parents[1] / 'bench'
+sys.path.insert(0, str(BENCH))
 
 import common  # noqa: E402
 
@@ -60,3 +61,18 @@ def test_proc_readings_of_this_process():
     assert 1.0 < common.rss_mb(pid) < 1e6
     m = common.machine()
     assert m['nproc'] == os.cpu_count() and len(m['load_avg']) == 3 and m['cpu_model']
+
+
+def test_dds_benchmark_reliable_delivers_every_message_and_makes_its_row(tmp_path):
+    # bench/bench_dds.py as run_all runs it (its own process, loopback, a leased domain)
+    import subprocess
+    out = tmp_path / 'dds.json'
+    subprocess.run([sys.executable, str(BENCH / 'bench_dds.py'), '--out', str(out), '--seconds', '1',
+                    '--repeats', '1'], check=True, timeout=180)
+    res = json.loads(out.read_text())
+    by = {r['reliability']: r for r in res['runs']}
+    assert by['reliable']['received'] == by['reliable']['sent'] == 6000
+    assert 0 < by['best_effort']['received'] <= by['best_effort']['sent']
+    import run_all
+    (row,) = run_all.build_table({'dds': {'result': res, 'returncode': 0}})
+    assert row['item'] == '4 pipeline' and 'reliable' in row['figure'] and 'best effort' in row['peer']

@@ -157,6 +157,8 @@ def test_parameter_validation_reasons():
     assert 'stale_after_s' in v({'stale_after_s': -1.0})[0]
     assert 'stale_after_s' in v({'stale_after_s': float('nan')})[0]
     assert 'debounce_windows' in v({'debounce_windows': 0})[0]
+    assert 'trend_windows' in v({'trend_windows': 0})[0]
+    assert v({'trend_windows': 6}) == []
     assert 'threshold_mode' in v({'threshold_mode': 'fuzzy'})[0]
     assert 'baseline_s' in v({'baseline_s': -5.0})[0]
     assert 'bearing_id' in v({'bearing_id': '  '})[0]

@@ -12,7 +12,6 @@ simulator, no feature computation: what is left is rclpy and the middleware. Loo
 and a leased domain, as every process here.
 """
 import argparse
-import os
 import subprocess
 import sys
 import time
@@ -25,55 +24,60 @@ sys.path.insert(0, str(HERE))
 
 from common import machine, ratio, stats, write_json  # noqa: E402
 
-# The subscriber: counts raw messages until told to stop (stdin closed), then prints the count.
-SUBSCRIBER = r'''
-import sys, threading
-import rclpy
-from rclpy.qos import ReliabilityPolicy
-from geometry_msgs.msg import Vector3Stamped
-from bearing_msgs_py import qos, topics
-rclpy.init()
-node = rclpy.create_node('dds_bench_subscriber')
-profile = qos.SAMPLES_QOS
-if sys.argv[1] == 'best_effort':
-    profile = type(profile)(history=profile.history, depth=profile.depth, durability=profile.durability,
-                            reliability=ReliabilityPolicy.BEST_EFFORT)
-count = [0]
-node.create_subscription(Vector3Stamped, topics.ACCEL, lambda _m: count.__setitem__(0, count[0] + 1), profile,
-                         raw=True)
-stop = threading.Event()
-threading.Thread(target=lambda: (sys.stdin.read(), stop.set()), daemon=True).start()
-print('ready', flush=True)
-try:
-    while not stop.is_set():
-        rclpy.spin_once(node, timeout_sec=0.1)
-finally:
-    print(count[0], flush=True)
-    node.destroy_node()
-    rclpy.shutdown()
-'''
+
+def samples_profile(reliability):
+    """The contract's ``SAMPLES_QOS``, or the same best effort (``reliability='best_effort'``)."""
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    from bearing_msgs_py import qos
+    p = qos.SAMPLES_QOS
+    if reliability == 'reliable':
+        return p
+    return QoSProfile(history=p.history, depth=p.depth, durability=p.durability,
+                      reliability=ReliabilityPolicy.BEST_EFFORT)
+
+
+def subscribe(reliability):
+    """The subscriber process: counts raw samples until stdin closes, then prints the count."""
+    import threading
+
+    import rclpy
+    from geometry_msgs.msg import Vector3Stamped
+
+    from bearing_msgs_py import topics
+    rclpy.init()
+    node = rclpy.create_node('dds_bench_subscriber')
+    count = [0]
+    node.create_subscription(Vector3Stamped, topics.ACCEL, lambda _m: count.__setitem__(0, count[0] + 1),
+                             samples_profile(reliability), raw=True)
+    stop = threading.Event()
+    threading.Thread(target=lambda: (sys.stdin.read(), stop.set()), daemon=True).start()
+    print('ready', flush=True)
+    try:
+        while not stop.is_set():
+            rclpy.spin_once(node, timeout_sec=0.1)
+    finally:
+        print(count[0], flush=True)
+        node.destroy_node()
+        rclpy.shutdown()
+    return 0
 
 
 def one_run(reliability, rate_hz, seconds, domain_id):
     """Publish ``seconds`` at ``rate_hz`` with ``reliability``; CPU per message and counts."""
     import rclpy
     from geometry_msgs.msg import Vector3Stamped
-    from rclpy.qos import ReliabilityPolicy
 
-    from bearing_msgs_py import qos, topics
+    from bearing_msgs_py import topics
     from bearing_msgs_py.rosenv import isolated_env
     from bearing_sim.simulator_node import serialize_accel_batch
 
-    sub = subprocess.Popen([sys.executable, '-c', SUBSCRIBER, reliability], env=isolated_env(domain_id),
+    sub = subprocess.Popen([sys.executable, __file__, '--subscribe', reliability], env=isolated_env(domain_id),
                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
     ctx = rclpy.Context()
     rclpy.init(context=ctx, domain_id=domain_id)
     node = rclpy.create_node('dds_bench_publisher', context=ctx)
-    profile = qos.SAMPLES_QOS
-    if reliability == 'best_effort':
-        profile = type(profile)(history=profile.history, depth=profile.depth, durability=profile.durability,
-                                reliability=ReliabilityPolicy.BEST_EFFORT)
-    pub = node.create_publisher(Vector3Stamped, topics.ACCEL, profile)
+    pub = node.create_publisher(Vector3Stamped, topics.ACCEL, samples_profile(reliability))
     try:
         if sub.stdout.readline().strip() != 'ready':
             raise RuntimeError('subscriber did not start')
@@ -109,7 +113,10 @@ def main(argv=None):
     ap.add_argument('--rate', type=float, default=6000.0)
     ap.add_argument('--seconds', type=float, default=10.0)
     ap.add_argument('--repeats', type=int, default=3)
+    ap.add_argument('--subscribe', choices=('reliable', 'best_effort'), help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    if args.subscribe:
+        return subscribe(args.subscribe)
     from bearing_msgs_py.rosenv import DomainLease
     runs = []
     with DomainLease() as lease:

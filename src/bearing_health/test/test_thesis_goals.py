@@ -64,6 +64,13 @@ def test_table_6_2_anfis_beats_mlp_and_rbf(t62, suffix):
         assert a < t62[other + suffix]['false_alarms'] + t62[other + suffix]['false_gradings']
 
 
+def _assert_forecast_goal(tables, index, goal):
+    # the ANFIS-rel one-step RMS error of ``index`` within ``goal`` % on Tests 2-5
+    for test, row in tables['table_7_3'].items():
+        if test.startswith('Test'):
+            assert row[index]['anfis_rel']['error_rms'] <= goal, (test, row[index]['anfis_rel'])
+
+
 @pytest.mark.parametrize('index, goal', [
     ('nie', 6.0),
     pytest.param('cd', 4.0, marks=pytest.mark.xfail(strict=True, reason=(
@@ -75,9 +82,7 @@ def test_table_6_2_anfis_beats_mlp_and_rbf(t62, suffix):
 ])
 def test_table_7_3_forecasting_error_goal_rms_reading(prog, index, goal):
     # issue 5 goals, compared with the RMS reading of the section 7.4 error (see docs)
-    for test, row in prog['table_7_3'].items():
-        if test.startswith('Test'):
-            assert row[index]['anfis_rel']['error_rms'] <= goal, (test, row[index]['anfis_rel'])
+    _assert_forecast_goal(prog, index, goal)
 
 
 @pytest.mark.parametrize('index, goal', [
@@ -91,9 +96,7 @@ def test_table_7_3_forecasting_error_goal_rms_reading(prog, index, goal):
         'defect exists (persistence 11.6-28.7 %).'))),
 ])
 def test_table_7_3_forecasting_error_goal_on_averaged_cases(prog_avg, index, goal):
-    for test, row in prog_avg['table_7_3'].items():
-        if test.startswith('Test'):
-            assert row[index]['anfis_rel']['error_rms'] <= goal, (test, row[index]['anfis_rel'])
+    _assert_forecast_goal(prog_avg, index, goal)
 
 
 def test_averaging_cases_lowers_the_forecast_error_floor(prog, prog_avg):

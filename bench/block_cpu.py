@@ -3,7 +3,7 @@
 CPU per bearing with the block sample transport, and how many bearings are carried.
 
     python bench/block_cpu.py [--rate 6000] [--sets 1 4 8] [--duration 60] [--block-size 600]
-                              [--out x.json]
+                              [--per-process] [--out x.json]
 
 For each number of bearing sets in ``--sets`` (tried in order until one is not carried):
 :func:`pipeline.run_sets` with the simulators on ``sample_transport`` ``block``
@@ -11,7 +11,10 @@ For each number of bearing sets in ``--sets`` (tried in order until one is not c
 taking whichever input arrives. Figures per run: CPU per set (simulator + features +
 health, fractions of one core; median, min, max over the sets), each process's share,
 memory, whether every set was carried, and the load average at start and end. One
-process per node per bearing, as the benchmark's per-sample rows. The sweep stops at the
+process per node per bearing, as the benchmark's per-sample rows; with ``--per-process``
+the bearings share one simulator, one features and one health process (``--bearings``,
+as a plant runs many bearings), and a bearing's CPU and memory are its process's divided
+by the number of bearings. The sweep stops at the
 first number not carried, or before a number whose processes would not fit in the memory
 available (estimated from the last run's RSS per set); ``stopped_by`` says which, and why
 that number was not carried. Nothing is asserted.
@@ -63,6 +66,8 @@ def main(argv=None):
     ap.add_argument('--duration', type=float, default=60.0)
     ap.add_argument('--window-s', type=float, default=10.0)
     ap.add_argument('--block-size', type=int, default=600)
+    ap.add_argument('--per-process', action='store_true',
+                    help='the bearings share one process per node (--bearings)')
     ap.add_argument('--out', type=Path)
     a = ap.parse_args(argv)
     out = {'benchmark': 'block_cpu', 'machine': machine(), 'args': vars(a), 'runs': []}
@@ -79,7 +84,8 @@ def main(argv=None):
                 print(f'{n} sets: not started, {out["stopped_by"]}', flush=True)
                 break
         try:
-            r = run_sets(n, a.rate, a.duration, a.window_s, sim_params=sim)
+            r = run_sets(n, a.rate, a.duration, a.window_s, sim_params=sim,
+                         per_process=a.per_process)
         except Exception as exc:  # noqa: BLE001 - reported; larger numbers are not tried
             out['runs'].append({'n_sets': n, 'carried': False,
                                 'error': f'{type(exc).__name__}: {exc}'})

@@ -31,6 +31,7 @@ Run: ``python bench/pipeline.py --out /tmp/pipeline.json [--quick]`` (needs the 
 workspace sourced: ``. install/setup.bash``).
 """
 import argparse
+import json
 from pathlib import Path
 import re
 import sys
@@ -156,13 +157,50 @@ def _proc_end(p):
         return {'rss_mb': None, 'peak_rss_mb': None}
 
 
+class _Share:
+    """One bearing's part of a process that serves many (``--bearings``): its log lines."""
+
+    def __init__(self, proc, ns):
+        self.proc_of_all = proc
+        self.pid = proc.pid
+        self._tag = '[' + ns.strip('/').replace('/', '.') + '.'
+
+    def output(self):
+        return '\n'.join(line for line in self.proc_of_all.output().splitlines()
+                         if self._tag in line)
+
+    def stop(self):
+        """Stop nothing: the process is stopped once, by its owner."""
+
+
+def _start_shared(env, namespaces, package, executable, params, tmpdir):
+    """Start one ``executable --bearings ...`` process with ``params`` for every bearing."""
+    from bearing_msgs_py.rosenv import NodeProcess
+    path = Path(tmpdir) / f'{executable}.yaml'
+    path.write_text(json.dumps({'/**': {'ros__parameters': params}}))    # JSON is YAML
+    return NodeProcess(package, executable, env=env, args=[
+        '--bearings', *[ns.lstrip('/') for ns in namespaces], '--ros-args', '--params-file',
+        str(path)])
+
+
+def _wait_count(proc, text, n, what):
+    end = time.monotonic() + STARTUP_TIMEOUT_S
+    while proc.output().count(text) < n and proc.alive() and time.monotonic() < end:
+        time.sleep(0.2)
+    if proc.output().count(text) < n:
+        raise RuntimeError(f'{what} did not start {n} bearings:\n{proc.output()[-2000:]}')
+
+
 def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, compute_threads=0,
-             log=lambda s: print(s, flush=True), sim_params=None, feature_params=None):
+             log=lambda s: print(s, flush=True), sim_params=None, feature_params=None,
+             per_process=False):
     """
     Run ``n_sets`` bearing sets at ``rate_hz`` for ``duration_s``; return the figures.
 
     ``sim_params`` / ``feature_params`` are added to the simulators' / feature nodes'
-    parameters (e.g. ``{'sample_transport': 'block'}``).
+    parameters (e.g. ``{'sample_transport': 'block'}``). With ``per_process`` the sets
+    share three processes (``simulator``, ``features`` and ``health`` each with
+    ``--bearings``); a set's CPU and memory are then its process's divided by ``n_sets``.
     """
     from bearing_msgs_py.rosenv import DomainLease, isolated_env, NodeProcess
     namespaces = [f'/bench/b{i}' for i in range(n_sets)]
@@ -173,41 +211,46 @@ def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, compute_threads=0,
            'load_avg_start': None}
     state = tempfile.TemporaryDirectory(prefix='bench_health_')
     lease = DomainLease()
-    watcher = None
+    watcher = shared = None
     try:
         env = isolated_env(lease.domain_id)
         watcher = Watcher(lease.domain_id, namespaces)
         t_start = time.monotonic()
-        for i, ns in enumerate(namespaces):
+        if per_process:
+            shared = _run_shared(procs, env, namespaces, rate_hz, window_s, compute_threads,
+                                 state.name, sim_params, feature_params)
+        for i, ns in enumerate(namespaces if not per_process else ()):
             procs[ns, 'health'] = NodeProcess('bearing_health', 'health', env=env, args=_ros_args(
                 {'bearing_id': f'b{i}', 'state_dir': state.name}, ns))
             procs[ns, 'features'] = NodeProcess(
                 'bearing_features', 'features', env=env,
                 args=_ros_args({'window_s': window_s, 'compute_threads': compute_threads,
                                 **(feature_params or {})}, ns))
-        for (ns, name), p in procs.items():
+        for (ns, name), p in procs.items() if not per_process else ():
             text = "bearing '" if name == 'health' else 'waiting for'
             if not p.wait_for_output(text, timeout=STARTUP_TIMEOUT_S):
                 raise RuntimeError(f'{ns} {name} did not start:\n{p.output()[-2000:]}')
-        for ns in namespaces:
+        for ns in namespaces if not per_process else ():
             procs[ns, 'simulator'] = NodeProcess(
                 'bearing_sim', 'simulator', env=env,
                 args=_ros_args({'sample_rate_hz': float(rate_hz), 'realtime_factor': 1.0,
                                 'speed_rpm': 1500.0, **(sim_params or {})}, ns))
-        for ns in namespaces:
+        for ns in namespaces if not per_process else ():
             p = procs[ns, 'simulator']
             if not p.wait_for_output('simulating', timeout=STARTUP_TIMEOUT_S):
                 raise RuntimeError(f'{ns} simulator did not start:\n{p.output()[-2000:]}')
         res['startup_s'] = time.monotonic() - t_start
         time.sleep(1.0)                               # discovery settles; the first batches flow
         res['load_avg_start'] = list(__import__('os').getloadavg())
-        cpu0 = {k: cpu_seconds(p.pid) for k, p in procs.items()}
+        share = float(n_sets) if per_process else 1.0
+        cpu0 = {k: cpu_seconds(p.pid) / share for k, p in procs.items()}
         w0, t0 = time.monotonic(), time.time()
         time.sleep(duration_s)
-        cpu1 = {k: cpu_seconds(p.pid) for k, p in procs.items()}
+        cpu1 = {k: cpu_seconds(p.pid) / share for k, p in procs.items()}
         wall = time.monotonic() - w0
         t1 = time.time()
-        mem = {k: _proc_end(p) for k, p in procs.items()}
+        mem = {k: {m: (v / share if v is not None else None)
+                   for m, v in _proc_end(p).items()} for k, p in procs.items()}
         res['load_avg_end'] = list(__import__('os').getloadavg())
         # let the window that ends just after the span reach the health node
         time.sleep(min(3.0, window_s))
@@ -221,6 +264,8 @@ def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, compute_threads=0,
         for ns in namespaces:
             procs[ns, 'features'].stop()
             procs[ns, 'health'].stop()
+        for name in ('simulator', 'features', 'health') if per_process else ():
+            shared[name].stop()
         indices, health = watcher.snapshot()
         res['wall_s'] = wall
         res['sets'] = []
@@ -242,6 +287,8 @@ def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, compute_threads=0,
     finally:
         for p in procs.values():
             p.stop()
+        for p in (shared or {}).values():
+            p.stop()
         if watcher is not None:
             watcher.close()
         lease.release()
@@ -249,6 +296,27 @@ def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, compute_threads=0,
         from bearing_msgs_py.rosenv import remove_orphan_shm
         remove_orphan_shm()
     return res
+
+
+def _run_shared(procs, env, namespaces, rate_hz, window_s, compute_threads, state_dir,
+                sim_params, feature_params):
+    """Start the three ``--bearings`` processes; fill ``procs`` with each bearing's share."""
+    shared = {}
+    shared['health'] = _start_shared(env, namespaces, 'bearing_health', 'health',
+                                     {'state_dir': state_dir}, state_dir)
+    shared['features'] = _start_shared(env, namespaces, 'bearing_features', 'features', {
+        'window_s': window_s, 'compute_threads': compute_threads, **(feature_params or {})},
+        state_dir)
+    _wait_count(shared['health'], 'baseline ', len(namespaces), 'health')
+    _wait_count(shared['features'], 'waiting for', len(namespaces), 'features')
+    shared['simulator'] = _start_shared(env, namespaces, 'bearing_sim', 'simulator', {
+        'sample_rate_hz': float(rate_hz), 'realtime_factor': 1.0, 'speed_rpm': 1500.0,
+        **(sim_params or {})}, state_dir)
+    _wait_count(shared['simulator'], 'simulating', len(namespaces), 'simulator')
+    for ns in namespaces:
+        for name, p in shared.items():
+            procs[ns, name] = _Share(p, ns)
+    return shared
 
 
 def _set_figures(ns, procs, cpu0, cpu1, wall, mem, idx, health, t0, t1, rate_hz,

@@ -4,7 +4,7 @@ Every benchmark figure in one command: one table, one JSON, and docs/benchmarks.
 
     python bench/run_all.py [--quick] [--out out/bench.json]
                             [--only sim features anfis dds pipeline bearings clock24 clock4
-                                    block simbearings pronostia]
+                                    block blockpp simbearings pronostia] [--reuse PART ...]
 
 (``./dev bench`` runs this after installing requirements/bench.txt and building.) Each
 part runs as its own process with ``--out`` JSON, so one part's JIT caches and memory
@@ -25,6 +25,8 @@ do not touch another's, and a part that fails is reported without ending the oth
 * ``clock4``   bench/sim_clock.py       4 sets at 6 kHz, per-sample, 10 back-to-back 60 s runs
 * ``block``    bench/block_cpu.py       CPU per bearing with the block transport at 6 kHz, sets of
   1 to 48 bearings until one is not carried; the largest number carried and what stopped it
+* ``blockpp``  bench/block_cpu.py       the same with the bearings sharing one process per node
+  (``--bearings``), 1 to 64 bearings
 * ``simbearings`` bench/sim_bearings.py  CPU and memory per bearing simulated in one process
 * ``pronostia`` bench/block_pronostia.py  a PRONOSTIA record as 25.6 kHz blocks (2 axes) into
   the feature node at real time: lossless or not
@@ -36,6 +38,9 @@ dated note on the machine into the generated part of docs/benchmarks.md (below i
 the hand-written text above it is kept; ``--docs ''`` leaves the file alone). Speed
 figures are medians of repeats with [min–max], each with its peer measured in the same
 run and the ratio; the machine is shared, so read them with the load average.
+``--reuse`` puts parts measured by an earlier invocation (same ``--out``) into the table
+without running them again, so that long parts can each wait for a quiet machine; the note
+names them and when they ran.
 """
 import argparse
 import os
@@ -71,11 +76,27 @@ PARTS = {
     'block': ('block_cpu.py', ['--rate', '6000', '--sets', '1', '4', '8', '16', '24', '32', '48',
                                '--duration', '60'],
               ['--rate', '6000', '--sets', '1', '--duration', '10', '--window-s', '2']),
+    'blockpp': ('block_cpu.py', ['--rate', '6000', '--per-process', '--sets', '1', '8', '16',
+                                 '24', '32', '48', '64', '--duration', '60'],
+                ['--rate', '6000', '--per-process', '--sets', '2', '--duration', '10',
+                 '--window-s', '2']),
     'simbearings': ('sim_bearings.py', ['--bearings', '1', '8', '24', '--seconds', '30'],
                     ['--bearings', '1', '2', '--seconds', '3']),
     'pronostia': ('block_pronostia.py', ['--seconds', '60', '--window-s', '10'],
                   ['--seconds', '8', '--window-s', '2']),
 }
+
+
+def reused_part(name, workdir):
+    """Return an earlier invocation's figures of part ``name`` (its JSON in ``workdir``)."""
+    import json
+    out = workdir / f'{name}.json'
+    if not out.exists():
+        raise SystemExit(f'--reuse {name}: no earlier result at {out}')
+    res = json.loads(out.read_text())
+    m = res.get('machine', {})
+    return {'reused': True, 'returncode': 0, 'time_utc': m.get('time_utc'),
+            'load_avg_start': m.get('load_avg'), 'result': res}
 
 
 def run_part(name, quick, workdir, timeout):
@@ -383,6 +404,8 @@ def block_rows(res):
     """Build the rows of bench/block_cpu.py: CPU per bearing, bearings carried (blocks)."""
     a, rows = res['args'], []
     rate = a['rate']
+    layout = ('bearings per process: one simulator, features and health process'
+              if a.get('per_process') else 'one process per node per bearing')
     for r in res['runs']:
         n = r['n_sets']
         if 'error' in r:
@@ -393,8 +416,8 @@ def block_rows(res):
         c, p = r['cpu_cores_per_set'], r['cpu_cores_per_process']
         rows.append({'item': '5 scale',
                      'figure': f'block transport ({a["block_size"]} samples a block), {n} '
-                               f'bearing set(s) at {rate / 1000:g} kHz, {a["duration"]:g} s: '
-                               'CPU per bearing, cores (sim + features + health)',
+                               f'bearing set(s) at {rate / 1000:g} kHz, {a["duration"]:g} s, '
+                               f'{layout}: CPU per bearing, cores (sim + features + health)',
                      'measured': f'{_r(c, ".3f")} = {p["simulator"]["median"]:.3f} + '
                                  f'{p["features"]["median"]:.3f} + {p["health"]["median"]:.3f}',
                      'peer': f'carried {r["sets_carried"]}/{n}, windows OK {r["windows_ok"]}/'
@@ -407,7 +430,7 @@ def block_rows(res):
     m = res.get('max_sets_carried')
     rows.append({'item': '5 scale',
                  'figure': f'block transport at {rate / 1000:g} kHz: bearings carried with '
-                           'every window OK (one process per node per bearing)',
+                           f'every window OK ({layout})',
                  'measured': f'{m} (tried {", ".join(str(r["n_sets"]) for r in res["runs"])})',
                  'peer': f'stopped by: {res.get("stopped_by", "n/a")}', 'ratio': '',
                  'goal': '≥ 24', 'met': _met(m is not None and m >= 24)})
@@ -482,8 +505,8 @@ def memory_per_bearing_rows(parts):
 
 BUILDERS = {'sim': sim_rows, 'features': features_rows, 'anfis': anfis_rows, 'dds': dds_rows,
             'pipeline': pipeline_rows, 'bearings': bearings_rows, 'clock24': clock_rows,
-            'clock4': clock_rows, 'block': block_rows, 'simbearings': simbearings_rows,
-            'pronostia': pronostia_rows}
+            'clock4': clock_rows, 'block': block_rows, 'blockpp': block_rows,
+            'simbearings': simbearings_rows, 'pronostia': pronostia_rows}
 COLS = ('item', 'figure', 'measured', 'peer', 'ratio', 'goal', 'met')
 HEAD = ('item', 'figure', 'measured: median [min–max]',
         'peer, same run', 'ours × faster than peer', 'goal', 'met')
@@ -544,6 +567,9 @@ def main(argv=None):
                     help='shorter runs (20 s pipeline runs, fewer repeats)')
     ap.add_argument('--only', nargs='+', choices=list(PARTS), default=list(PARTS))
     ap.add_argument('--timeout', type=float, default=3600.0, help='per part, s')
+    ap.add_argument('--reuse', nargs='+', choices=list(PARTS), default=[],
+                    help='parts not run again: their figures from an earlier invocation with '
+                         'the same --out (the note says when they ran)')
     ap.add_argument('--docs', default=str(ROOT / 'docs' / 'benchmarks.md'),
                     help="markdown file whose generated part gets the table ('' = none)")
     a = ap.parse_args(argv)
@@ -551,7 +577,9 @@ def main(argv=None):
     work.mkdir(parents=True, exist_ok=True)
     m0 = machine()
     t0 = time.monotonic()
-    parts = {name: run_part(name, a.quick, work, a.timeout) for name in a.only}
+    parts = {name: (reused_part(name, work) if name in a.reuse
+                    else run_part(name, a.quick, work, a.timeout))
+             for name in dict.fromkeys(a.only + a.reuse)}
     rows = build_table(parts)
     load0 = m0.pop('load_avg')
     m = {**m0, 'load_avg_start': load0, 'load_avg_end': list(os.getloadavg())}
@@ -568,7 +596,12 @@ def main(argv=None):
     print('\n' + head + '\n\n' + md)
     print(f'\nJSON: {a.out}\nmarkdown: {a.out.with_suffix(".md")}')
     if a.docs:
-        write_docs(Path(a.docs), machine_note(m, a.quick, out['wall_s']), md)
+        note = machine_note(m, a.quick, out['wall_s'])
+        earlier = [f'{n} at {i["time_utc"]}' for n, i in parts.items() if i.get('reused')]
+        if earlier:
+            note += (' Measured in an earlier invocation (load average at its start in its '
+                     'rows): ' + ', '.join(earlier) + '.')
+        write_docs(Path(a.docs), note, md)
         print(f'docs: {a.docs}')
     failed = [n for n, i in parts.items() if i['returncode'] != 0]
     if failed:

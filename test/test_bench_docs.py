@@ -3,6 +3,8 @@
 from pathlib import Path
 import sys
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / 'bench'))
 
@@ -89,6 +91,21 @@ def test_block_rows_give_cpu_per_bearing_and_the_largest_number_carried():
     assert last['met'] == '**no**' and 'windows OK 94/96' in last['peer']
     res['max_sets_carried'] = 24
     assert run_all.block_rows(res)[-1]['met'] == '**yes**'
+    assert 'one process per node per bearing' in last['figure']
+    res['args']['per_process'] = True
+    assert all('bearings per process' in r['figure'] for r in run_all.block_rows(res))
+
+
+def test_a_reused_part_keeps_its_figures_and_says_when_it_ran(tmp_path):
+    import json
+    res = {'machine': {'time_utc': '2026-01-02T03:04:05Z', 'load_avg': [0.5, 0.4, 0.3]},
+           'args': {'rate': 6000.0}}
+    (tmp_path / 'clock4.json').write_text(json.dumps(res))
+    info = run_all.reused_part('clock4', tmp_path)
+    assert info['reused'] and info['result'] == res
+    assert info['time_utc'] == '2026-01-02T03:04:05Z' and info['load_avg_start'] == [0.5, 0.4, 0.3]
+    with pytest.raises(SystemExit, match='no earlier result'):
+        run_all.reused_part('clock24', tmp_path)
 
 
 def test_pronostia_row_says_lossless_or_why_not():
@@ -145,7 +162,7 @@ def test_memory_per_added_bearing_adds_the_simulator_to_features_and_health():
 
 
 def test_the_scale_parts_run_with_the_goals_arguments():
-    for name in ('clock24', 'clock4', 'block', 'simbearings', 'pronostia'):
+    for name in ('clock24', 'clock4', 'block', 'blockpp', 'simbearings', 'pronostia'):
         script, full, quick = run_all.PARTS[name]
         assert (ROOT / 'bench' / script).exists() and name in run_all.BUILDERS
         assert full != quick
@@ -158,9 +175,12 @@ def test_the_scale_parts_run_with_the_goals_arguments():
                 break
             vals.append(float(v))
         return vals
-    c24, c4, blk = (run_all.PARTS[k][1] for k in ('clock24', 'clock4', 'block'))
+    c24, c4, blk, bpp = (run_all.PARTS[k][1]
+                         for k in ('clock24', 'clock4', 'block', 'blockpp'))
     assert arg(c24, '--rate') == [24000] and arg(c24, '--sets') == [1]
     assert arg(c4, '--rate') == [6000] and arg(c4, '--sets') == [4]
     for full in (c24, c4):
         assert arg(full, '--runs') == [10] and arg(full, '--duration') == [60]
     assert arg(blk, '--rate') == [6000] and max(arg(blk, '--sets')) >= 24
+    assert '--per-process' in bpp and '--per-process' not in blk
+    assert arg(bpp, '--rate') == [6000] and max(arg(bpp, '--sets')) >= 24

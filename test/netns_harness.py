@@ -26,6 +26,34 @@ import shutil
 import signal
 import subprocess
 
+# The three nodes of one bearing, each on a host of its own: small windows, so that two
+# verdicts come within a minute.
+NODES = {'sim': ('bearing_sim', 'simulator', ['-p', 'sample_rate_hz:=2000.0']),
+         'feat': ('bearing_features', 'features', ['-p', 'window_s:=2.0']),
+         'health': ('bearing_health', 'health',
+                    ['-p', 'threshold_mode:=relative', '-p', 'baseline_s:=4.0',
+                     '-p', 'debounce_windows:=1', '-p', 'model_path:=none'])}
+# A subscriber to bearing/health (lines 'HEALTH <level> <message>') that also lists the
+# topics it sees once a second ('TOPICS ...'); run with ``python -c MONITOR``.
+MONITOR = r"""
+import time, rclpy
+from diagnostic_msgs.msg import DiagnosticStatus
+from bearing_msgs_py import qos, topics
+rclpy.init()
+n = rclpy.create_node('netns_monitor')
+n.create_subscription(DiagnosticStatus, topics.HEALTH,
+                      lambda m: print('HEALTH',
+                                      m.level[0] if isinstance(m.level, bytes) else m.level,
+                                      m.message, flush=True),
+                      qos.HEALTH_QOS)
+n.create_timer(1.0, lambda: print('TOPICS', ' '.join(
+    sorted(t for t, _ in n.get_topic_names_and_types())), flush=True))
+try:
+    rclpy.spin(n)
+except BaseException:
+    pass
+"""
+
 
 def ip(*args, check=True):
     """Run ``ip ARGS`` and return the completed process."""
@@ -129,6 +157,16 @@ class Lan:
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait(timeout=5)
+
+    def start_nodes(self, env, log_dir):
+        """Start :data:`NODES` on the hosts of their roles (logs ``<role>.log``); return them."""
+        from bearing_msgs_py import rosenv
+        procs = []
+        for role, (pkg, exe, params) in NODES.items():
+            extra = ['-p', f'state_dir:={log_dir}'] if role == 'health' else []
+            cmd = [*rosenv.executable_command(pkg, exe), '--ros-args', *params, *extra]
+            procs.append(self.start(role, cmd, env, log_dir / f'{role}.log'))
+        return procs
 
     def __exit__(self, *exc):
         for proc in self._procs:

@@ -46,11 +46,6 @@ ROOT = Path(__file__).resolve().parents[1]
 SUBNET = '10.213.9'
 PORT = 11811
 HOSTS = ('server', 'sim', 'feat', 'health')
-NODES = {'sim': ('bearing_sim', 'simulator', ['-p', 'sample_rate_hz:=2000.0']),
-         'feat': ('bearing_features', 'features', ['-p', 'window_s:=2.0']),
-         'health': ('bearing_health', 'health',
-                    ['-p', 'threshold_mode:=relative', '-p', 'baseline_s:=4.0',
-                     '-p', 'debounce_windows:=1', '-p', 'model_path:=none'])}
 # How long the nodes run with no server before the test says they did not find each other.
 # Simple discovery (multicast or static peers) matches them here in under 2 s.
 ALONE_S = 15.0
@@ -60,24 +55,6 @@ ALONE_MAX_RX_BYTES = 2000 * 24
 CAPTURE_S = 6.0
 # GUID prefix of the Discovery Server with id 0 (Fast DDS: 44.53.<id>.5f.45.50.52.4f.53.49.4d.41)
 SERVER0_PREFIX = '44.53.00.5f.45.50.52.4f.53.49.4d.41'
-MONITOR = r"""
-import time, rclpy
-from diagnostic_msgs.msg import DiagnosticStatus
-from bearing_msgs_py import qos, topics
-rclpy.init()
-n = rclpy.create_node('netns_monitor')
-n.create_subscription(DiagnosticStatus, topics.HEALTH,
-                      lambda m: print('HEALTH',
-                                      m.level[0] if isinstance(m.level, bytes) else m.level,
-                                      m.message, flush=True),
-                      qos.HEALTH_QOS)
-n.create_timer(1.0, lambda: print('TOPICS', ' '.join(
-    sorted(t for t, _ in n.get_topic_names_and_types())), flush=True))
-try:
-    rclpy.spin(n)
-except BaseException:
-    pass
-"""
 
 
 def _debian_server():
@@ -125,13 +102,9 @@ def test_nodes_on_three_hosts_find_each_other_only_through_the_discovery_server(
             'ROS_AUTOMATIC_DISCOVERY_RANGE': 'SUBNET',
             'ROS_DISCOVERY_SERVER': locator,
             'FASTDDS_BUILTIN_TRANSPORTS': 'UDPv4'})
-        procs = []
-        for role, (pkg, exe, params) in NODES.items():
-            extra = ['-p', f'state_dir:={tmp_path}'] if role == 'health' else []
-            cmd = [*rosenv.executable_command(pkg, exe), '--ros-args', *params, *extra]
-            procs.append(lan.start(role, cmd, env, tmp_path / f'{role}.log'))
+        procs = lan.start_nodes(env, tmp_path)
         monitor_log = tmp_path / 'monitor.log'
-        procs.append(lan.start('health', [sys.executable, '-c', MONITOR],
+        procs.append(lan.start('health', [sys.executable, '-c', netns_harness.MONITOR],
                                {**env, 'ROS_SUPER_CLIENT': 'TRUE'}, monitor_log))
 
         # No server yet: each client only pings the server's address.
@@ -181,7 +154,7 @@ def test_nodes_on_three_hosts_find_each_other_only_through_the_discovery_server(
         capture.wait(timeout=CAPTURE_S + 10)
         rtps = [ln.split() for ln in _lines(tmp_path / 'rtps.log', 'RTPS')]
         server_addr = lan.addr['server']
-        for role in NODES:
+        for role in netns_harness.NODES:
             assert any(r[1] == server_addr and r[2] == lan.addr[role] for r in rtps), rtps
             assert any(r[1] == lan.addr[role] and r[2] == server_addr and r[3] == str(PORT)
                        for r in rtps), rtps
@@ -216,7 +189,7 @@ def test_a_discovery_client_is_not_confined_by_the_localhost_range(tmp_path):
                            tmp_path / 'server.log')]
         start = lan.counters('feat')
         for role in ('sim', 'feat'):
-            pkg, exe, params = NODES[role]
+            pkg, exe, params = netns_harness.NODES[role]
             cmd = [*rosenv.executable_command(pkg, exe), '--ros-args', *params]
             # each node has a /dev/shm of its own: whatever reaches the feature node came
             # over the veth, even though LOCALHOST adds a shared-memory transport

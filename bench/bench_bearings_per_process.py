@@ -23,7 +23,6 @@ Run: ``python bench/bench_bearings_per_process.py --out /tmp/bpp.json [--counts 
 (needs the built workspace sourced: ``. install/setup.bash``).
 """
 import argparse
-import json
 import os
 from pathlib import Path
 import re
@@ -39,16 +38,10 @@ for _pkg in ('bearing_msgs_py', 'bearing_sim', 'bearing_features', 'bearing_heal
     sys.path.insert(0, str(ROOT / 'src' / _pkg))
 
 from common import machine, memory_mb, write_json  # noqa: E402
-from pipeline import FEAT_END, Watcher  # noqa: E402
+from pipeline import FEAT_END, start_shared, wait_count, Watcher  # noqa: E402
 
-STARTUP_TIMEOUT_S = 300.0
 BATCH = 500                 # samples per bearing per publishing step
 KINDS = ('features', 'health')
-
-
-def _params_file(path, values):
-    path.write_text(json.dumps({'/**': {'ros__parameters': values}}))    # JSON is YAML
-    return str(path)
 
 
 def _feed(watcher, namespaces, rate_hz, seconds, msgs_per_s):
@@ -78,7 +71,7 @@ def _feed(watcher, namespaces, rate_hz, seconds, msgs_per_s):
 
 def run_count(n, rate_hz, window_s, msgs_per_s, log):
     """Serve ``n`` bearings from one feature and one health process; return the figures."""
-    from bearing_msgs_py.rosenv import DomainLease, isolated_env, NodeProcess, remove_orphan_shm
+    from bearing_msgs_py.rosenv import DomainLease, isolated_env, remove_orphan_shm
     namespaces = [f'/bench/b{i}' for i in range(n)]
     res = {'n_bearings': n}
     tmp = tempfile.TemporaryDirectory(prefix='bench_bpp_')
@@ -87,23 +80,13 @@ def run_count(n, rate_hz, window_s, msgs_per_s, log):
     try:
         env = isolated_env(lease.domain_id)
         watcher = Watcher(lease.domain_id, namespaces)
-        params = {
-            'features': _params_file(Path(tmp.name) / 'f.yaml', {'window_s': window_s}),
-            'health': _params_file(Path(tmp.name) / 'h.yaml',
-                                   {'state_dir': str(Path(tmp.name) / 'state'),
-                                    'stale_after_s': 3600.0})}
-        bearings = [ns.lstrip('/') for ns in namespaces]
+        params = {'features': {'window_s': window_s},
+                  'health': {'state_dir': str(Path(tmp.name) / 'state'), 'stale_after_s': 3600.0}}
         for kind, pkg in (('health', 'bearing_health'), ('features', 'bearing_features')):
-            procs[kind] = NodeProcess(pkg, kind, env=env, args=[
-                '--bearings', *bearings, '--ros-args', '--params-file', params[kind]])
+            procs[kind] = start_shared(env, namespaces, pkg, kind, params[kind], tmp.name)
         t0 = time.monotonic()
         for kind, text in (('features', 'waiting for'), ('health', 'baseline ')):
-            p = procs[kind]
-            end = time.monotonic() + STARTUP_TIMEOUT_S
-            while p.output().count(text) < n and p.alive() and time.monotonic() < end:
-                time.sleep(0.2)
-            if p.output().count(text) < n:
-                raise RuntimeError(f'{kind} did not start {n} bearings:\n{p.output()[-2000:]}')
+            wait_count(procs[kind], text, n, kind)
         res['startup_s'] = time.monotonic() - t0
         time.sleep(2.0)
         res['idle'] = {k: memory_mb(p.pid) for k, p in procs.items()}

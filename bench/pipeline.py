@@ -173,7 +173,7 @@ class _Share:
         """Stop nothing: the process is stopped once, by its owner."""
 
 
-def _start_shared(env, namespaces, package, executable, params, tmpdir):
+def start_shared(env, namespaces, package, executable, params, tmpdir):
     """Start one ``executable --bearings ...`` process with ``params`` for every bearing."""
     from bearing_msgs_py.rosenv import NodeProcess
     path = Path(tmpdir) / f'{executable}.yaml'
@@ -183,7 +183,8 @@ def _start_shared(env, namespaces, package, executable, params, tmpdir):
         str(path)])
 
 
-def _wait_count(proc, text, n, what):
+def wait_count(proc, text, n, what):
+    """Wait until ``text`` is in ``proc``'s output ``n`` times (one per bearing started)."""
     end = time.monotonic() + STARTUP_TIMEOUT_S
     while proc.output().count(text) < n and proc.alive() and time.monotonic() < end:
         time.sleep(0.2)
@@ -302,17 +303,17 @@ def _run_shared(procs, env, namespaces, rate_hz, window_s, compute_threads, stat
                 sim_params, feature_params):
     """Start the three ``--bearings`` processes; fill ``procs`` with each bearing's share."""
     shared = {}
-    shared['health'] = _start_shared(env, namespaces, 'bearing_health', 'health',
-                                     {'state_dir': state_dir}, state_dir)
-    shared['features'] = _start_shared(env, namespaces, 'bearing_features', 'features', {
+    shared['health'] = start_shared(env, namespaces, 'bearing_health', 'health',
+                                    {'state_dir': state_dir}, state_dir)
+    shared['features'] = start_shared(env, namespaces, 'bearing_features', 'features', {
         'window_s': window_s, 'compute_threads': compute_threads, **(feature_params or {})},
         state_dir)
-    _wait_count(shared['health'], 'baseline ', len(namespaces), 'health')
-    _wait_count(shared['features'], 'waiting for', len(namespaces), 'features')
-    shared['simulator'] = _start_shared(env, namespaces, 'bearing_sim', 'simulator', {
+    wait_count(shared['health'], 'baseline ', len(namespaces), 'health')
+    wait_count(shared['features'], 'waiting for', len(namespaces), 'features')
+    shared['simulator'] = start_shared(env, namespaces, 'bearing_sim', 'simulator', {
         'sample_rate_hz': float(rate_hz), 'realtime_factor': 1.0, 'speed_rpm': 1500.0,
         **(sim_params or {})}, state_dir)
-    _wait_count(shared['simulator'], 'simulating', len(namespaces), 'simulator')
+    wait_count(shared['simulator'], 'simulating', len(namespaces), 'simulator')
     for ns in namespaces:
         for name, p in shared.items():
             procs[ns, name] = _Share(p, ns)

@@ -34,6 +34,9 @@ standard aggregator and rqt_robot_monitor).
 serves several bearings from one process (one node per namespace on one executor,
 :func:`bearing_msgs_py.node_shell.run_node`), each with the parameters of its fully
 qualified name (``/m1/de/bearing_health:``), its own baseline and its own state file.
+The executor is rclpy's EventsExecutor where it exists: a SingleThreadedExecutor rebuilds
+its wait set from every entity of every node at each wake-up, which made 16 idle bearings
+cost 0.16 of a core (0.014 with events).
 """
 
 from dataclasses import replace
@@ -314,7 +317,8 @@ def distinct_identities(nodes):
 
 
 def main(args=None):
-    return run_node(HealthNode, args, bearings=True, prepare=distinct_identities)
+    return run_node(HealthNode, args, bearings=True, prepare=distinct_identities,
+                    executor='events')
 
 
 if __name__ == '__main__':

@@ -27,6 +27,7 @@ import math
 import os
 
 import numba
+from numba.extending import intrinsic
 import numpy as np
 
 from .embedding import delay_embed
@@ -115,38 +116,123 @@ def _max_distance_bound(v, order, r):
     return best
 
 
-@numba.njit(cache=True, nogil=True, fastmath=_FASTMATH)
-def _pair_histogram_fine(v, theiler, inv_width, nbins, first_row=0, row_step=1):
-    """
-    One pass: histogram of pair distances on a fine grid from 0, and the exact extremes.
+@intrinsic
+def _fma(typingctx, a, b, c):
+    """``a * b + c`` rounded once (``llvm.fma``; a libm call where the CPU has no FMA)."""
+    def codegen(context, builder, signature, args):
+        return builder.fma(*args)
+    return a(a, b, c), codegen
 
-    Only the rows ``first_row, first_row + row_step, ...`` (pairs i < j) are counted,
-    so ``row_step`` calls with ``first_row = 0 .. row_step-1`` split the pairs into
-    nearly equal shares of the triangle.
+
+# Columns j per block of the pair pass: the block's sums and the m rows of vt stay in L1.
+_BLOCK = 256
+
+
+@numba.njit(cache=True, nogil=True)
+def _pair_pass(vt, theiler, inv_width, cut2, nbins, first_row=0, row_step=1):
     """
-    n, m = v.shape
+    One pass: the exact extremes and the fine histogram (from 0) of the pairs below a cut.
+
+    ``vt`` holds the vectors as columns (shape (m, n), float32): the squared distances
+    from vector i to a block of j > i are formed in SIMD lanes of consecutive j, each
+    with the float operations, in the order, of the scalar loop ``s = 0; s += d_k*d_k``
+    as LLVM vectorises it over k for 8 <= m < 64 (the kernel before this one): eight
+    partial sums ``p_l`` over k = l, l+8, .. below the last multiple of 8 (fused
+    multiply-add), reduced as ((p0+p4) + (p2+p6)) + ((p1+p5) + (p3+p7)), then the
+    remaining k added in order by fused multiply-add (for m < 8 only the last step).
+    No fast-math flag is set, so the compiler keeps this order and every pair's sum,
+    bin and extreme is the same whichever way the j loop is vectorised.
+
+    Pairs with a squared distance ``s >= cut2`` are not histogrammed (so every pair
+    left out has a bin at least that of ``cut2``); the extremes are taken over every
+    pair (the shortest lies below any cut that has pairs under it). Bins at or past
+    ``nbins`` go to the last bin. Only the rows ``first_row, first_row + row_step, ...``
+    (pairs i < j) are counted, so ``row_step`` calls with ``first_row = 0 .. row_step-1``
+    split the pairs into nearly equal shares of the triangle.
+    """
+    m, n = vt.shape
+    nv = (m // 8) * 8
     hist = np.zeros(nbins, dtype=np.int64)
+    lanes = np.empty((8, _BLOCK), dtype=vt.dtype)
+    s = np.empty(_BLOCK, dtype=vt.dtype)
+    # For floats >= 0 the order of the int32 bit patterns is the float order, and
+    # integer min/max reduce in SIMD lanes (a float max would need fast-math).
+    si = s.view(np.int32)
+    cut_bits = np.array([cut2], dtype=np.float32).view(np.int32)[0]
+    near = np.empty(_BLOCK, dtype=np.int32)
     dmin = np.inf
-    dmax = 0.0
+    dmax_bits = np.int32(0)
     for i in range(first_row, n, row_step):
-        vi = v[i]
-        for j in range(i + 1 + theiler, n):
-            vj = v[j]
-            s = v.dtype.type(0.0)
-            for k in range(m):
-                d = vi[k] - vj[k]
-                s += d * d
-            dmax = max(dmax, s)
-            if s > 0.0:
-                dmin = min(dmin, s)
-            b = int(math.sqrt(s) * inv_width)
-            if b >= nbins:
-                b = nbins - 1
-            hist[b] += 1
-    return hist, math.sqrt(dmin), math.sqrt(dmax)
+        for jb in range(i + 1 + theiler, n, _BLOCK):
+            nb = min(_BLOCK, n - jb)
+            if nv > 0:
+                for k in range(8):
+                    x = vt[k, i]
+                    row = vt[k, jb:jb + nb]
+                    lane = lanes[k]
+                    for j in range(nb):
+                        d = x - row[j]
+                        lane[j] = d * d
+                for k in range(8, nv):
+                    x = vt[k, i]
+                    row = vt[k, jb:jb + nb]
+                    lane = lanes[k % 8]
+                    for j in range(nb):
+                        d = x - row[j]
+                        lane[j] = _fma(d, d, lane[j])
+                p0, p1, p2, p3 = lanes[0], lanes[1], lanes[2], lanes[3]
+                p4, p5, p6, p7 = lanes[4], lanes[5], lanes[6], lanes[7]
+                for j in range(nb):
+                    s[j] = (((p0[j] + p4[j]) + (p2[j] + p6[j]))
+                            + ((p1[j] + p5[j]) + (p3[j] + p7[j])))
+            else:
+                for j in range(nb):
+                    s[j] = 0.0
+            for k in range(nv, m):
+                x = vt[k, i]
+                row = vt[k, jb:jb + nb]
+                for j in range(nb):
+                    d = x - row[j]
+                    s[j] = _fma(d, d, s[j])
+            bmax = np.int32(0)
+            bmin = np.int32(0x7fffffff)
+            for j in range(nb):
+                t = si[j]
+                bmax = max(bmax, t)
+                bmin = min(bmin, t)
+            dmax_bits = max(dmax_bits, bmax)
+            if bmin < cut_bits:
+                # The near pairs (a few per cent, in runs) gathered without a branch.
+                cnt = 0
+                for j in range(nb):
+                    near[cnt] = j
+                    cnt += si[j] < cut_bits
+                for q in range(cnt):
+                    sj = s[near[q]]
+                    if sj > 0.0:
+                        dmin = min(dmin, sj)
+                    b = int(math.sqrt(sj) * inv_width)
+                    if b >= nbins:
+                        b = nbins - 1
+                    hist[b] += 1
+    dmax = np.array([dmax_bits], dtype=np.int32).view(np.float32)[0]
+    return hist, math.sqrt(dmin), math.sqrt(np.float64(dmax))
+
+
+@numba.njit(cache=True, nogil=True)
+def _fine_bin(s, inv_width):
+    """Fine bin of a squared distance ``s``, by the arithmetic of :func:`_pair_pass`."""
+    return int(math.sqrt(s) * inv_width)
 
 
 _FINE_BINS = 1 << 16
+# The cut is placed where a random sample of pairs puts C at _CUT_MARGIN times the top
+# of the scaling region: a sample C of 4e-2 from 20 000 pairs is 800 pairs (3.5 %
+# Poisson error), so the exact C at the cut falls below 1e-2 only if the sample misses by
+# a factor of four; then, or when the fit needs a radius past the cut, the full pass runs.
+_CUT_MARGIN = 4.0
+_CUT_SAMPLE = 20000
+_MIN_POINTS = 4          # radii of the smallest scaling region (fit_scaling_region)
 
 
 def default_workers():
@@ -154,21 +240,88 @@ def default_workers():
     return len(os.sched_getaffinity(0))
 
 
-def _fine_histogram(v, theiler, inv_width, workers):
+def _resolve_workers(workers, n):
+    workers = default_workers() if workers is None else int(workers)
+    if workers < 1:
+        raise ValueError(f'workers must be at least 1, got {workers}')
+    return min(workers, n)
+
+
+def _centred_float32(vectors, theiler):
+    # float32 halves the memory traffic and doubles the SIMD width of the distance
+    # loop; the relative distance error (~1e-7) is far below the radius step.
+    v = np.asarray(vectors, dtype=float)
+    v = np.ascontiguousarray((v - v.mean(axis=0)).astype(np.float32))
+    if v.shape[0] - int(theiler) < 2:
+        raise ValueError('too few vectors for a correlation sum')
+    return v
+
+
+def _fine_width(v):
+    """Fine-bin width: 2^-16 of a bound on the longest distance (pruned search, under 1 ms)."""
+    r = np.sqrt(np.sum(v.astype(np.float64) ** 2, axis=1))
+    bound = _max_distance_bound(v, np.argsort(-r), r) * (1.0 + 1e-6) + 1e-300
+    return bound / _FINE_BINS
+
+
+def _fine_pass(v, theiler, inv_width, cut2, nbins, workers):
     """
-    :func:`_pair_histogram_fine` over all rows, in ``workers`` threads (the kernel drops the GIL).
+    :func:`_pair_pass` over all rows, in ``workers`` threads (the kernel drops the GIL).
 
     Every pair is computed by the same instructions whichever thread takes it, so the
     result does not depend on ``workers``.
     """
+    vt = np.ascontiguousarray(v.T)
+    cut2 = np.float32(cut2)
     if workers == 1:
-        return _pair_histogram_fine(v, theiler, inv_width, _FINE_BINS)
+        return _pair_pass(vt, theiler, inv_width, cut2, nbins)
     with ThreadPoolExecutor(max_workers=workers) as pool:
         parts = list(pool.map(
-            lambda r: _pair_histogram_fine(v, theiler, inv_width, _FINE_BINS, r, workers),
+            lambda r: _pair_pass(vt, theiler, inv_width, cut2, nbins, r, workers),
             range(workers)))
     hist = np.sum([p[0] for p in parts], axis=0)
     return hist, min(p[1] for p in parts), max(p[2] for p in parts)
+
+
+def _n_pairs(n, theiler):
+    """Pairs i < j with j - i > theiler."""
+    k = n - theiler
+    return k * (k - 1) // 2
+
+
+def _radius_grid(dmin, dmax, n_radii, spacing):
+    if not np.isfinite(dmin) or dmax <= dmin:
+        raise ValueError('degenerate point set (all distances equal or zero)')
+    k = np.arange(1, n_radii + 1)
+    if spacing == 'linear':
+        step = (dmax - dmin) / n_radii
+        return dmin + k * step, step
+    if spacing == 'log':
+        lo = np.log(dmin)
+        step = (np.log(dmax) - lo) / n_radii
+        return np.exp(lo + k * step), step
+    raise ValueError(f'unknown spacing {spacing!r}')
+
+
+def _fine_counts(fine, width, radii, n_pairs):
+    """
+    Pairs closer than each radius, read from the fine histogram (``fine``, from bin 0).
+
+    Interpolated linearly inside the fine bin a radius falls in; NaN where that bin
+    is at or past the end of ``fine`` when ``fine`` is shorter than the full grid
+    (a histogram cut short: only its complete bins are read).
+    """
+    cum = np.concatenate(([0], np.cumsum(fine)))
+    q = radii / width
+    b = np.minimum(np.floor(q).astype(np.int64), _FINE_BINS - 1)
+    if fine.size < _FINE_BINS:
+        known = b < fine.size - 1
+        bk = np.where(known, b, 0)
+        counts = np.where(known, cum[bk] + (q - bk) * fine[bk], np.nan)
+    else:
+        counts = cum[b] + (q - b) * fine[b]
+    counts[-1] = n_pairs                   # C(d_max) = 1, as in the exact method
+    return counts
 
 
 @dataclass(frozen=True)
@@ -221,46 +374,21 @@ def correlation_sum(vectors, n_radii=100, spacing='linear', theiler=0, method='f
     n_pairs : int
 
     """
-    # float32 halves the memory traffic and doubles the SIMD width of the distance
-    # loop; the relative distance error (~1e-7) is far below the radius step.
-    v = np.asarray(vectors, dtype=float)
-    v = np.ascontiguousarray((v - v.mean(axis=0)).astype(np.float32))
-    n = v.shape[0]
     theiler = int(theiler)
-    if n - theiler < 2:
-        raise ValueError('too few vectors for a correlation sum')
+    v = _centred_float32(vectors, theiler)
+    n = v.shape[0]
     if method == 'fine':
-        r = np.sqrt(np.sum(v.astype(np.float64) ** 2, axis=1))
-        bound = _max_distance_bound(v, np.argsort(-r), r) * (1.0 + 1e-6) + 1e-300
-        width = bound / _FINE_BINS
-        workers = default_workers() if workers is None else int(workers)
-        if workers < 1:
-            raise ValueError(f'workers must be at least 1, got {workers}')
-        fine, dmin, dmax = _fine_histogram(v, theiler, 1.0 / width, min(workers, n))
+        width = _fine_width(v)
+        fine, dmin, dmax = _fine_pass(v, theiler, 1.0 / width, np.inf, _FINE_BINS,
+                                      _resolve_workers(workers, n))
     elif method != 'exact':
         raise ValueError(f'unknown method {method!r}')
     else:
         dmin, dmax = (float(d) for d in _pair_range(v, theiler))
-    if not np.isfinite(dmin) or dmax <= dmin:
-        raise ValueError('degenerate point set (all distances equal or zero)')
-    k = np.arange(1, n_radii + 1)
-    if spacing == 'linear':
-        step = (dmax - dmin) / n_radii
-        radii = dmin + k * step
-    elif spacing == 'log':
-        lo = np.log(dmin)
-        step = (np.log(dmax) - lo) / n_radii
-        radii = np.exp(lo + k * step)
-    else:
-        raise ValueError(f'unknown spacing {spacing!r}')
+    radii, step = _radius_grid(dmin, dmax, n_radii, spacing)
     if method == 'fine':
         n_pairs = int(fine.sum())
-        cum = np.concatenate(([0], np.cumsum(fine)))
-        q = radii / width
-        b = np.minimum(np.floor(q).astype(np.int64), _FINE_BINS - 1)
-        counts = cum[b] + (q - b) * fine[b]
-        counts[-1] = n_pairs                   # C(d_max) = 1, as in the exact method
-        return radii, counts / float(n_pairs), n_pairs
+        return radii, _fine_counts(fine, width, radii, n_pairs) / float(n_pairs), n_pairs
     if spacing == 'linear':
         hist = _pair_histogram(v, theiler, dmin, step, False, n_radii)
     else:
@@ -271,7 +399,70 @@ def correlation_sum(vectors, n_radii=100, spacing='linear', theiler=0, method='f
     return radii, np.cumsum(hist) / float(n_pairs), n_pairs
 
 
-def fit_scaling_region(radii, c, c_range=(1e-4, 1e-2), min_points=4):
+def _sample_sq(v, theiler, n_sample=_CUT_SAMPLE):
+    """
+    Sorted squared distances of ``n_sample`` random pairs (fixed seed).
+
+    They only place the cut of :func:`_cut_slope`: its cost depends on them, its
+    result does not.
+    """
+    n = v.shape[0]
+    rng = np.random.default_rng(0)
+    i, j = rng.integers(0, n, (2, n_sample))
+    keep = np.abs(i - j) > theiler
+    d = v[i[keep]] - v[j[keep]]
+    return np.sort(np.einsum('ij,ij->i', d, d))
+
+
+def _cut_slope(vectors, n_radii, spacing, c_range, theiler, workers, min_points):
+    """
+    The slope of :func:`fit_scaling_region` from a pass that histograms only the near pairs.
+
+    Pairs farther than a cut-off (placed from a random sample of pairs so that about
+    ``_CUT_MARGIN * c_range[1]`` of them are nearer) need no histogram write; the fine
+    bins below the cut are complete and the number of pairs is known in closed form,
+    so C is exact on every radius below the cut. When at least ``min_points`` of those
+    radii lie in ``c_range`` and C at the cut is above it, the scaling region, and so
+    the fit, is that of the full pass. Returns None otherwise, or when the sample
+    already shows that the region is too small (the fit then takes the radii nearest
+    the range, which may lie anywhere): the full pass is needed.
+    """
+    lo, hi = c_range
+    theiler = int(theiler)
+    v = _centred_float32(vectors, theiler)
+    n = v.shape[0]
+    width = _fine_width(v)
+    inv_width = 1.0 / width
+    sample = _sample_sq(v, theiler)
+    positive = sample[sample > 0]
+    if positive.size < 2:
+        return None
+    est_radii, _ = _radius_grid(math.sqrt(positive[0]), width * _FINE_BINS, n_radii, spacing)
+    est_c = np.searchsorted(sample, est_radii ** 2) / sample.size
+    if np.count_nonzero((est_c >= lo) & (est_c <= hi)) < min_points:
+        return None
+    cut2 = np.float32(sample[min(int(_CUT_MARGIN * hi * sample.size), sample.size - 1)])
+    b_cut = _fine_bin(cut2, inv_width)
+    if b_cut >= _FINE_BINS - 1:
+        return None
+    # bins 0 .. b_cut-1 are complete: every pair left out has a bin >= b_cut.
+    fine, dmin, dmax = _fine_pass(v, theiler, inv_width, cut2, b_cut + 1,
+                                  _resolve_workers(workers, n))
+    if not np.isfinite(dmin) or dmax <= dmin:
+        return None
+    n_pairs = _n_pairs(n, theiler)
+    radii, _ = _radius_grid(dmin, dmax, n_radii, spacing)
+    c = _fine_counts(fine, width, radii, n_pairs) / float(n_pairs)
+    # Every radius past the cut has C >= c_cut (> hi: outside the region).
+    c_cut = fine[:-1].sum() / float(n_pairs)
+    known = np.isfinite(c)
+    if not (c_cut > hi and np.count_nonzero(known & (c >= lo) & (c <= hi)) >= min_points):
+        return None
+    slope, mask = fit_scaling_region(radii, c, c_range=c_range, min_points=min_points)
+    return slope
+
+
+def fit_scaling_region(radii, c, c_range=(1e-4, 1e-2), min_points=_MIN_POINTS):
     """
     Least-squares slope of log C versus log eps over the scaling region.
 
@@ -310,7 +501,8 @@ def fit_scaling_region(radii, c, c_range=(1e-4, 1e-2), min_points=4):
 
 
 def correlation_dimension_vectors(vectors, n_radii=100, spacing='linear', c_range=(1e-4, 1e-2),
-                                  theiler=0, full_output=False, method='fine', workers=None):
+                                  theiler=0, full_output=False, method='fine', workers=None,
+                                  cut=True):
     """
     Correlation dimension of a set of reconstructed vectors.
 
@@ -318,10 +510,18 @@ def correlation_dimension_vectors(vectors, n_radii=100, spacing='linear', c_rang
 
     See :func:`correlation_sum` and :func:`fit_scaling_region` for the parameters.
     With ``full_output`` a :class:`CorrelationSum` is returned instead of the slope.
+    ``cut`` (method 'fine', slope only): histogram only the pairs nearer than a cut-off
+    past the scaling region (:func:`_cut_slope`), about a fifth of the cost; the slope
+    is that of the full pass (``cut=False``), which runs instead whenever the fit
+    would need a radius past the cut.
     """
+    if method == 'fine' and cut and not full_output:
+        slope = _cut_slope(vectors, n_radii, spacing, c_range, theiler, workers, _MIN_POINTS)
+        if slope is not None:
+            return slope
     radii, c, n_pairs = correlation_sum(vectors, n_radii=n_radii, spacing=spacing, theiler=theiler,
                                         method=method, workers=workers)
-    slope, mask = fit_scaling_region(radii, c, c_range=c_range)
+    slope, mask = fit_scaling_region(radii, c, c_range=c_range, min_points=_MIN_POINTS)
     if full_output:
         return CorrelationSum(radii, c, mask, slope, int(np.asarray(vectors).shape[0]),
                               int(n_pairs))
@@ -330,7 +530,7 @@ def correlation_dimension_vectors(vectors, n_radii=100, spacing='linear', c_rang
 
 def correlation_dimension(x, m=15, tau=8, alpha=15, n_radii=100, spacing='linear',
                           c_range=(1e-4, 1e-2), theiler=0, full_output=False, method='fine',
-                          workers=None):
+                          workers=None, cut=True):
     """
     Correlation dimension (CD) of a time series, thesis §5.2.8.
 
@@ -348,6 +548,8 @@ def correlation_dimension(x, m=15, tau=8, alpha=15, n_radii=100, spacing='linear
         Vector length, delay and spacing of the vectors (:func:`delay_embed`).
     n_radii, spacing, theiler, method, workers
         As in :func:`correlation_sum`.
+    cut : bool
+        As in :func:`correlation_dimension_vectors` (the slope is the same either way).
     c_range : (float, float)
         Correlation-sum range of the scaling region (:func:`fit_scaling_region`).
     full_output : bool
@@ -364,7 +566,7 @@ def correlation_dimension(x, m=15, tau=8, alpha=15, n_radii=100, spacing='linear
         return correlation_dimension_vectors(v, n_radii=n_radii, spacing=spacing,
                                              c_range=c_range, theiler=theiler,
                                              full_output=full_output, method=method,
-                                             workers=workers)
+                                             workers=workers, cut=cut)
     except ValueError:
         if full_output:
             raise

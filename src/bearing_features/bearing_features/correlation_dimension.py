@@ -118,7 +118,7 @@ def _max_distance_bound(v, order, r):
 
 @intrinsic
 def _fma(typingctx, a, b, c):
-    """``a * b + c`` rounded once (``llvm.fma``; a libm call where the CPU has no FMA)."""
+    """Return ``a * b + c`` rounded once (``llvm.fma``; a libm call where the CPU has no FMA)."""
     def codegen(context, builder, signature, args):
         return builder.fma(*args)
     return a(a, b, c), codegen
@@ -416,7 +416,7 @@ def _sample_sq(v, theiler, n_sample=_CUT_SAMPLE):
 
 def _cut_slope(vectors, n_radii, spacing, c_range, theiler, workers, min_points):
     """
-    The slope of :func:`fit_scaling_region` from a pass that histograms only the near pairs.
+    Return the slope of :func:`fit_scaling_region` from a pass histogramming the near pairs only.
 
     Pairs farther than a cut-off (placed from a random sample of pairs so that about
     ``_CUT_MARGIN * c_range[1]`` of them are nearer) need no histogram write; the fine

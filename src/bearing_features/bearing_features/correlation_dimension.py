@@ -126,6 +126,8 @@ def _fma(typingctx, a, b, c):
 
 # Columns j per block of the pair pass: the block's sums and the m rows of vt stay in L1.
 _BLOCK = 256
+_INT32_MAX = 0x7fffffff
+_INF_BITS = 0x7f800000          # +inf as float32 bits: no cut
 
 
 @numba.njit(cache=True, nogil=True)
@@ -144,8 +146,8 @@ def _pair_pass(vt, theiler, inv_width, cut2, nbins, first_row=0, row_step=1):
     bin and extreme is the same whichever way the j loop is vectorised.
 
     Pairs with a squared distance ``s >= cut2`` are not histogrammed (so every pair
-    left out has a bin at least that of ``cut2``); the extremes are taken over every
-    pair (the shortest lies below any cut that has pairs under it). Bins at or past
+    left out has a bin at least that of ``cut2``); the extremes (the shortest nonzero
+    distance and the longest) are taken over every pair. Bins at or past
     ``nbins`` go to the last bin. Only the rows ``first_row, first_row + row_step, ...``
     (pairs i < j) are counted, so ``row_step`` calls with ``first_row = 0 .. row_step-1``
     split the pairs into nearly equal shares of the triangle.
@@ -160,7 +162,8 @@ def _pair_pass(vt, theiler, inv_width, cut2, nbins, first_row=0, row_step=1):
     si = s.view(np.int32)
     cut_bits = np.array([cut2], dtype=np.float32).view(np.int32)[0]
     near = np.empty(_BLOCK, dtype=np.int32)
-    dmin = np.inf
+    bins = np.empty(_BLOCK, dtype=np.int64)
+    dmin_bits = np.int32(_INT32_MAX)
     dmax_bits = np.int32(0)
     for i in range(first_row, n, row_step):
         for jb in range(i + 1 + theiler, n, _BLOCK):
@@ -195,28 +198,37 @@ def _pair_pass(vt, theiler, inv_width, cut2, nbins, first_row=0, row_step=1):
                     d = x - row[j]
                     s[j] = _fma(d, d, s[j])
             bmax = np.int32(0)
-            bmin = np.int32(0x7fffffff)
+            bmin = np.int32(_INT32_MAX)
+            bpos = np.int32(_INT32_MAX)
             for j in range(nb):
                 t = si[j]
                 bmax = max(bmax, t)
                 bmin = min(bmin, t)
+                bpos = min(bpos, t if t > 0 else np.int32(_INT32_MAX))
             dmax_bits = max(dmax_bits, bmax)
-            if bmin < cut_bits:
+            dmin_bits = min(dmin_bits, bpos)
+            if bmin >= cut_bits:
+                continue
+            if cut_bits == _INF_BITS:
+                # No cut: the bins in SIMD lanes, then the increments.
+                for j in range(nb):
+                    bins[j] = min(int(math.sqrt(s[j]) * inv_width), nbins - 1)
+                for j in range(nb):
+                    hist[bins[j]] += 1
+            else:
                 # The near pairs (a few per cent, in runs) gathered without a branch.
                 cnt = 0
                 for j in range(nb):
                     near[cnt] = j
                     cnt += si[j] < cut_bits
                 for q in range(cnt):
-                    sj = s[near[q]]
-                    if sj > 0.0:
-                        dmin = min(dmin, sj)
-                    b = int(math.sqrt(sj) * inv_width)
-                    if b >= nbins:
-                        b = nbins - 1
-                    hist[b] += 1
-    dmax = np.array([dmax_bits], dtype=np.int32).view(np.float32)[0]
-    return hist, math.sqrt(dmin), math.sqrt(np.float64(dmax))
+                    hist[min(int(math.sqrt(s[near[q]]) * inv_width), nbins - 1)] += 1
+    if dmin_bits == _INT32_MAX:
+        dmin = np.inf
+    else:
+        dmin = np.float64(np.array([dmin_bits], dtype=np.int32).view(np.float32)[0])
+    dmax = np.float64(np.array([dmax_bits], dtype=np.int32).view(np.float32)[0])
+    return hist, math.sqrt(dmin), math.sqrt(dmax)
 
 
 @numba.njit(cache=True, nogil=True)

@@ -19,6 +19,11 @@ The pair-distance step is the cost: 4000 vectors of length 15 give 8 million pai
 It is done by compiled (numba) passes over the pairs without storing them (see
 :func:`correlation_sum`), so memory is O(M + bins) and no n x n matrix is built;
 the rows of the pair triangle are shared between threads (the kernel releases the GIL).
+The distances are summed in SIMD lanes over the pairs, with the float operations of the
+plain loop over the vector's components (:func:`_pair_pass`). For the slope alone only
+the pairs below a cut-off past the scaling region are histogrammed
+(:func:`_cut_slope`); the fit is the one of the full pass, which runs instead whenever
+that could not be so.
 """
 
 from concurrent.futures import ThreadPoolExecutor
@@ -239,11 +244,11 @@ def _fine_bin(s, inv_width):
 
 _FINE_BINS = 1 << 16
 # The cut is placed where a random sample of pairs puts C at _CUT_MARGIN times the top
-# of the scaling region: a sample C of 4e-2 from 20 000 pairs is 800 pairs (3.5 %
-# Poisson error), so the exact C at the cut falls below 1e-2 only if the sample misses by
-# a factor of four; then, or when the fit needs a radius past the cut, the full pass runs.
+# of the scaling region: a sample C of 4e-2 from 5000 pairs is 200 pairs (7 % Poisson
+# error), so the exact C at the cut falls below 1e-2 only if the sample misses by a
+# factor of four; then, or when the fit needs a radius past the cut, the full pass runs.
 _CUT_MARGIN = 4.0
-_CUT_SAMPLE = 20000
+_CUT_SAMPLE = 5000
 _MIN_POINTS = 4          # radii of the smallest scaling region (fit_scaling_region)
 
 
@@ -336,6 +341,15 @@ def _fine_counts(fine, width, radii, n_pairs):
     return counts
 
 
+def _fine_sum(v, width, n_radii, spacing, theiler, workers):
+    """Return :func:`correlation_sum` (method 'fine') of prepared vectors and bin width."""
+    fine, dmin, dmax = _fine_pass(v, theiler, 1.0 / width, np.inf, _FINE_BINS,
+                                  _resolve_workers(workers, v.shape[0]))
+    radii, _ = _radius_grid(dmin, dmax, n_radii, spacing)
+    n_pairs = int(fine.sum())
+    return radii, _fine_counts(fine, width, radii, n_pairs) / float(n_pairs), n_pairs
+
+
 @dataclass(frozen=True)
 class CorrelationSum:
     """Correlation sum C(eps) on the radius grid (Eq. 4.3) and the fitted slope."""
@@ -367,8 +381,8 @@ def correlation_sum(vectors, n_radii=100, spacing='linear', theiler=0, method='f
         Pairs with |i - j| <= theiler are left out (0: only i = j; the thesis uses none).
     method : {'fine', 'exact'}
         'exact': two passes over the pairs, the first for the shortest and longest
-        distance, the second counting on the radius grid. 'fine' (default, about half
-        the cost): the longest distance is bounded first by a pruned search (the
+        distance, the second counting on the radius grid. 'fine' (default, about a
+        sixth of the cost): the longest distance is bounded first by a pruned search (the
         triangle inequality, under 1 ms), then one pass histograms the distances on
         2^16 bins from 0 to that bound while tracking the exact extremes; the counts at
         the radii are read from the cumulative fine histogram, interpolated linearly
@@ -388,19 +402,12 @@ def correlation_sum(vectors, n_radii=100, spacing='linear', theiler=0, method='f
     """
     theiler = int(theiler)
     v = _centred_float32(vectors, theiler)
-    n = v.shape[0]
     if method == 'fine':
-        width = _fine_width(v)
-        fine, dmin, dmax = _fine_pass(v, theiler, 1.0 / width, np.inf, _FINE_BINS,
-                                      _resolve_workers(workers, n))
-    elif method != 'exact':
+        return _fine_sum(v, _fine_width(v), n_radii, spacing, theiler, workers)
+    if method != 'exact':
         raise ValueError(f'unknown method {method!r}')
-    else:
-        dmin, dmax = (float(d) for d in _pair_range(v, theiler))
+    dmin, dmax = (float(d) for d in _pair_range(v, theiler))
     radii, step = _radius_grid(dmin, dmax, n_radii, spacing)
-    if method == 'fine':
-        n_pairs = int(fine.sum())
-        return radii, _fine_counts(fine, width, radii, n_pairs) / float(n_pairs), n_pairs
     if spacing == 'linear':
         hist = _pair_histogram(v, theiler, dmin, step, False, n_radii)
     else:
@@ -426,9 +433,12 @@ def _sample_sq(v, theiler, n_sample=_CUT_SAMPLE):
     return np.sort(np.einsum('ij,ij->i', d, d))
 
 
-def _cut_slope(vectors, n_radii, spacing, c_range, theiler, workers, min_points):
+def _cut_slope(v, width, n_radii, spacing, c_range, theiler, workers, min_points):
     """
     Return the slope of :func:`fit_scaling_region` from a pass histogramming the near pairs only.
+
+    ``v`` are the centred float32 vectors and ``width`` the fine-bin width of
+    :func:`correlation_sum` (method 'fine').
 
     Pairs farther than a cut-off (placed from a random sample of pairs so that about
     ``_CUT_MARGIN * c_range[1]`` of them are nearer) need no histogram write; the fine
@@ -440,10 +450,7 @@ def _cut_slope(vectors, n_radii, spacing, c_range, theiler, workers, min_points)
     the range, which may lie anywhere): the full pass is needed.
     """
     lo, hi = c_range
-    theiler = int(theiler)
-    v = _centred_float32(vectors, theiler)
     n = v.shape[0]
-    width = _fine_width(v)
     inv_width = 1.0 / width
     sample = _sample_sq(v, theiler)
     positive = sample[sample > 0]
@@ -523,14 +530,21 @@ def correlation_dimension_vectors(vectors, n_radii=100, spacing='linear', c_rang
     See :func:`correlation_sum` and :func:`fit_scaling_region` for the parameters.
     With ``full_output`` a :class:`CorrelationSum` is returned instead of the slope.
     ``cut`` (method 'fine', slope only): histogram only the pairs nearer than a cut-off
-    past the scaling region (:func:`_cut_slope`), about a fifth of the cost; the slope
-    is that of the full pass (``cut=False``), which runs instead whenever the fit
-    would need a radius past the cut.
+    past the scaling region (:func:`_cut_slope`; about 12 % less CPU on a thesis window,
+    a random sample of 5000 pairs more where it is not used); the slope is that of the
+    full pass (``cut=False``), which runs instead whenever the fit could need a radius
+    past the cut (e.g. the band-passed windows of :func:`bandpass_cd`).
     """
-    if method == 'fine' and cut and not full_output:
-        slope = _cut_slope(vectors, n_radii, spacing, c_range, theiler, workers, _MIN_POINTS)
-        if slope is not None:
-            return slope
+    if method == 'fine' and not full_output:
+        theiler = int(theiler)
+        v = _centred_float32(vectors, theiler)
+        width = _fine_width(v)
+        slope = (_cut_slope(v, width, n_radii, spacing, c_range, theiler, workers, _MIN_POINTS)
+                 if cut else None)
+        if slope is None:
+            radii, c, _ = _fine_sum(v, width, n_radii, spacing, theiler, workers)
+            slope = fit_scaling_region(radii, c, c_range=c_range, min_points=_MIN_POINTS)[0]
+        return slope
     radii, c, n_pairs = correlation_sum(vectors, n_radii=n_radii, spacing=spacing, theiler=theiler,
                                         method=method, workers=workers)
     slope, mask = fit_scaling_region(radii, c, c_range=c_range, min_points=_MIN_POINTS)

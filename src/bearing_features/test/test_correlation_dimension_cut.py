@@ -151,8 +151,9 @@ def test_histogram_below_the_cut_is_that_of_the_full_pass(bearing_vectors, theil
 
 
 def _slopes(v, **kw):
-    cut = cdm._cut_slope(v, 100, 'linear', kw.get('c_range', (1e-4, 1e-2)), 0,
-                         kw.get('workers'), 4)
+    w = _centred(v)
+    cut = cdm._cut_slope(w, cdm._fine_width(w), 100, 'linear', kw.get('c_range', (1e-4, 1e-2)),
+                         0, kw.get('workers'), 4)
     full = cdm.correlation_dimension_vectors(v, cut=False, **kw)
     return cut, full, cdm.correlation_dimension_vectors(v, **kw)
 

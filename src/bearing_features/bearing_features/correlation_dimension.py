@@ -142,13 +142,14 @@ def _pair_pass(vt, theiler, inv_width, cut2, nbins, first_row=0, row_step=1):
 
     ``vt`` holds the vectors as columns (shape (m, n), float32): the squared distances
     from vector i to a block of j > i are formed in SIMD lanes of consecutive j, each
-    with the float operations, in the order, of the scalar loop ``s = 0; s += d_k*d_k``
-    as LLVM vectorises it over k for 8 <= m < 64 (the kernel before this one): eight
+    with the float operations, in the order, of the scalar loop over k
+    ``s = 0; s += d_k*d_k`` (fast-math) as LLVM compiled it on an AVX-512 machine for
+    m < 64 (the test's plain loop; the pass used it until the lanes ran over j): eight
     partial sums ``p_l`` over k = l, l+8, .. below the last multiple of 8 (fused
     multiply-add), reduced as ((p0+p4) + (p2+p6)) + ((p1+p5) + (p3+p7)), then the
     remaining k added in order by fused multiply-add (for m < 8 only the last step).
-    No fast-math flag is set, so the compiler keeps this order and every pair's sum,
-    bin and extreme is the same whichever way the j loop is vectorised.
+    No fast-math flag is set here, so the compiler keeps this order on any machine and
+    every pair's sum, bin and extreme is the same whichever way the j loop is vectorised.
 
     Pairs with a squared distance ``s >= cut2`` are not histogrammed (so every pair
     left out has a bin at least that of ``cut2``); the extremes (the shortest nonzero
@@ -477,8 +478,7 @@ def _cut_slope(v, width, n_radii, spacing, c_range, theiler, workers, min_points
     known = np.isfinite(c)
     if not (c_cut > hi and np.count_nonzero(known & (c >= lo) & (c <= hi)) >= min_points):
         return None
-    slope, mask = fit_scaling_region(radii, c, c_range=c_range, min_points=min_points)
-    return slope
+    return fit_scaling_region(radii, c, c_range=c_range, min_points=min_points)[0]
 
 
 def fit_scaling_region(radii, c, c_range=(1e-4, 1e-2), min_points=_MIN_POINTS):

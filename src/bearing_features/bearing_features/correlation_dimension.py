@@ -174,7 +174,27 @@ def _pair_pass(vt, theiler, inv_width, cut2, nbins, first_row=0, row_step=1):
     for i in range(first_row, n, row_step):
         for jb in range(i + 1 + theiler, n, _BLOCK):
             nb = min(_BLOCK, n - jb)
-            if nv > 0:
+            if nv == 8:
+                # 8 <= m < 16 (the thesis m = 15): the eight products summed at once,
+                # without the round trips through the lanes.
+                x0, x1, x2, x3 = vt[0, i], vt[1, i], vt[2, i], vt[3, i]
+                x4, x5, x6, x7 = vt[4, i], vt[5, i], vt[6, i], vt[7, i]
+                r0, r1 = vt[0, jb:jb + nb], vt[1, jb:jb + nb]
+                r2, r3 = vt[2, jb:jb + nb], vt[3, jb:jb + nb]
+                r4, r5 = vt[4, jb:jb + nb], vt[5, jb:jb + nb]
+                r6, r7 = vt[6, jb:jb + nb], vt[7, jb:jb + nb]
+                for j in range(nb):
+                    d0 = x0 - r0[j]
+                    d1 = x1 - r1[j]
+                    d2 = x2 - r2[j]
+                    d3 = x3 - r3[j]
+                    d4 = x4 - r4[j]
+                    d5 = x5 - r5[j]
+                    d6 = x6 - r6[j]
+                    d7 = x7 - r7[j]
+                    s[j] = (((d0 * d0 + d4 * d4) + (d2 * d2 + d6 * d6))
+                            + ((d1 * d1 + d5 * d5) + (d3 * d3 + d7 * d7)))
+            elif nv > 0:
                 for k in range(8):
                     x = vt[k, i]
                     row = vt[k, jb:jb + nb]

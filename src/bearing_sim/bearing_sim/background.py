@@ -33,9 +33,9 @@ random stream:
 It is additive housing acceleration, not a force on the rotor: the bearing's own
 motion, its healthy reference RMS (defect pulse size, section 4.2.1, and SNR) and so
 the fault scenarios' definitions are unchanged by it. Amplitudes do not depend on
-speed. Pure numpy/scipy, deterministic for a seed, and chunking gives the same samples
-as one long run (the noise is drawn in time order, the filter state and tone phases
-are carried).
+speed. Numpy/scipy plus one numba kernel for the tone sum, deterministic for a seed, and
+chunking gives the same samples as one long run (the noise is drawn in time order, the
+filter state and tone phases are carried).
 """
 from __future__ import annotations
 
@@ -43,9 +43,12 @@ from dataclasses import dataclass, fields
 import math
 from pathlib import Path
 
+from numba import njit
 import numpy as np
 from scipy import signal
 import yaml
+
+from .sensor import sosfilt_kept
 
 BACKGROUND_FILE = 'backgrounds.yaml'
 
@@ -164,6 +167,44 @@ def _sos_noise_gain(sos, n: int = 1 << 15) -> float:
     return float(np.sqrt(np.sum(h * h)))
 
 
+@njit(cache=True, nogil=True)
+def _add_tones(out, shaft_rel, order_phase, orders, line_phase, lines, fs, a_cos, a_sin):
+    """
+    Add the tones to ``out`` (n, 3) in place.
+
+    Tone ``t`` at sample ``i`` has the phase ``order_phase[t] + shaft_rel[i] orders[t]``
+    (shaft orders) or ``line_phase[t'] + (i / fs) lines[t']`` (lines, after the orders);
+    ``sum_t a_t sin(ph_t + p_tk) = sum_t sin(ph_t) a_cos[t, k] + sum_t cos(ph_t) a_sin[t, k]``.
+    The same arithmetic as the array form, without its (n, tones) temporaries.
+    """
+    n_orders = orders.shape[0]
+    n_tones = a_cos.shape[0]
+    for i in range(shaft_rel.shape[0]):
+        t_rel = i / fs
+        s0 = 0.0
+        s1 = 0.0
+        s2 = 0.0
+        c0 = 0.0
+        c1 = 0.0
+        c2 = 0.0
+        for t in range(n_tones):
+            if t < n_orders:
+                ph = order_phase[t] + shaft_rel[i] * orders[t]
+            else:
+                ph = line_phase[t - n_orders] + t_rel * lines[t - n_orders]
+            sn = math.sin(ph)
+            cs = math.cos(ph)
+            s0 += sn * a_cos[t, 0]
+            s1 += sn * a_cos[t, 1]
+            s2 += sn * a_cos[t, 2]
+            c0 += cs * a_sin[t, 0]
+            c1 += cs * a_sin[t, 1]
+            c2 += cs * a_sin[t, 2]
+        out[i, 0] += s0 + c0
+        out[i, 1] += s1 + c1
+        out[i, 2] += s2 + c2
+
+
 class BackgroundState:
     """
     Streaming generator of a ``Background`` at the rate ``fs`` (3 axes).
@@ -203,7 +244,8 @@ class BackgroundState:
     def _resonance(self, n: int) -> np.ndarray:
         while len(self._res_buf) < n:
             w = self.res_rng.standard_normal((self.BLOCK, 3))
-            r, self.zi = signal.sosfilt(self.sos, w, axis=0, zi=self.zi)
+            r = np.empty_like(w)
+            sosfilt_kept(self.sos, w, self.zi, 0, 1, r)      # sosfilt's arithmetic
             self._res_buf = np.concatenate([self._res_buf, self.res_scale * r])
         out, self._res_buf = self._res_buf[:n], self._res_buf[n:]
         return out
@@ -225,15 +267,15 @@ class BackgroundState:
         n = len(shaft_rel)
         out = np.zeros((n, 3))
         if bg.broadband_asd > 0:
-            out += bg.broadband_asd * math.sqrt(0.5 * self.fs) * self.rng.standard_normal((n, 3))
+            noise = self.rng.standard_normal((n, 3))
+            noise *= bg.broadband_asd * math.sqrt(0.5 * self.fs)
+            out += noise
         if self.sos is not None:
             out += self._resonance(n)
         if len(self.amps):
-            t_rel = np.arange(n) / self.fs
-            ph = np.concatenate([self.order_phase + np.outer(shaft_rel, self.orders),
-                                 self.line_phase + np.outer(t_rel, self.lines)], axis=1)
-            # sum_t a_t sin(ph_t + p_tk) = sin(ph) @ (a cos p) + cos(ph) @ (a sin p)
-            out += np.sin(ph) @ self._a_cos + np.cos(ph) @ self._a_sin
+            _add_tones(out, shaft_rel, self.order_phase, self.orders, self.line_phase,
+                       self.lines, self.fs, self._a_cos, self._a_sin)
             self.order_phase = (self.order_phase + self.orders * shaft_end_rel) % (2 * np.pi)
             self.line_phase = (self.line_phase + self.lines * (n / self.fs)) % (2 * np.pi)
-        return out * self.gain
+        out *= self.gain
+        return out

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from numba import njit
 import numpy as np
 from scipy import signal
 
@@ -67,6 +68,34 @@ def design_filters(cfg: SensorConfig):
     return np.vstack(sos)
 
 
+@njit(cache=True, nogil=True)
+def sosfilt_kept(sos, x, zi, first, step, out):
+    """
+    Filter ``x`` (n, channels) along axis 0 and keep every ``step``-th output from ``first``.
+
+    The arithmetic of ``scipy.signal.sosfilt`` (direct form II transposed, section by
+    section, in the same order), so the samples are the same; ``zi`` (sections, 2,
+    channels) is the state as scipy lays it out for ``axis=0`` and is updated in place.
+    ``out`` (len(range(first, n, step)), channels) receives the kept samples: outputs
+    that are dropped are never stored.
+    """
+    n_sections = sos.shape[0]
+    for c in range(x.shape[1]):
+        keep = first
+        row = 0
+        for i in range(x.shape[0]):
+            x_cur = x[i, c]
+            for s in range(n_sections):
+                x_new = sos[s, 0] * x_cur + zi[s, 0, c]
+                zi[s, 0, c] = sos[s, 1] * x_cur - sos[s, 4] * x_new + zi[s, 1, c]
+                zi[s, 1, c] = sos[s, 2] * x_cur - sos[s, 5] * x_new
+                x_cur = x_new
+            if i == keep:
+                out[row, c] = x_cur
+                row += 1
+                keep += step
+
+
 class SensorState:
     """Filter state + noise generator for a 3-axis accelerometer."""
 
@@ -80,9 +109,14 @@ class SensorState:
 
     def process(self, acc_internal: np.ndarray) -> np.ndarray:
         """Filter (n*decimation, 3) internal-rate accelerations to (n, 3) samples."""
-        y, self.zi = signal.sosfilt(self.sos, acc_internal, axis=0, zi=self.zi)
-        out = y[self._phase::self.cfg.decimation]
-        self._phase = (self._phase - len(acc_internal)) % self.cfg.decimation
+        x = np.asarray(acc_internal, dtype=np.float64)
+        step = self.cfg.decimation
+        out = np.empty((len(range(self._phase, len(x), step)), x.shape[1]))
+        # a new state array each call (as sosfilt returns one): a state handed on to
+        # another SensorState is never changed behind its back
+        self.zi = self.zi.copy()
+        sosfilt_kept(self.sos, x, self.zi, self._phase, step, out)
+        self._phase = (self._phase - len(x)) % step
         if self.noise_std > 0:
             out = out + self.rng.normal(0.0, self.noise_std, out.shape)
         return out

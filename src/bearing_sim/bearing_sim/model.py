@@ -114,8 +114,9 @@ def rk4_chunk(y0, h, n_steps, cth, sth, qx, qy, co, so, k, nexp, e, m, c, w,
         cos/sin of the element offsets.
     k, nexp, e, m, c, w : float
         Stiffness, exponent, clearance, mass, damping, downward load.
-    acc_out : (n_steps, 2) array
-        Accelerations [ax, ay] at the start of every step (written).
+    acc_out : (n_steps, >= 2) array
+        Accelerations [ax, ay] at the start of every step (written to the first two
+        columns; any others are left alone).
     state_out : (n_steps, 4) array
         States at the start of every step (written if ``store_state``).
     store_state : bool

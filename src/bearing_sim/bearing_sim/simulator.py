@@ -327,17 +327,19 @@ class Simulator:
             qy += py
         p = self.params
         acc_int = np.empty((n_int, 3))
-        a2 = np.empty((n_int, 2))
         dummy = np.empty((1, 4))
+        # the kernel writes ax, ay into the first two columns
         rk4_chunk(self.state, self.h, n_int, np.cos(cage), np.sin(cage), qx, qy,
                   self.co, self.so, p.k, p.n_exp, p.clearance_m, p.mass_kg, p.damping,
-                  p.load_n, a2, dummy, False)
-        acc_int[:, :2] = a2
-        acc_int[:, 2] = qz[:-1:2] / p.mass_kg
+                  p.load_n, acc_int, dummy, False)
+        np.divide(qz[:-1:2], p.mass_kg, out=acc_int[:, 2])
         self.shaft_angle = float(shaft[-1] % (2 * np.pi))
         self.cage_angle = float(cage[-1] % (2 * np.pi))
         j = self.decim // SENSOR_OVERSAMPLING
         a_in = acc_int[::j] if j > 1 else acc_int
         if self._bg is not None:
-            a_in = a_in + self._bg.step(shaft[:-1:2][::j] - shaft[0], shaft[-1] - shaft[0])
+            # the background's own array takes the sum (x + y == y + x exactly)
+            bg = self._bg.step(shaft[:-1:2][::j] - shaft[0], shaft[-1] - shaft[0])
+            bg += a_in
+            a_in = bg
         return self.sensor.process(a_in)

@@ -63,6 +63,8 @@ MAX_BATCH_S = 0.02
 MAX_SLEEP_S = 0.25             # longest sleep of the pacing thread between two bursts
 TRANSPORTS = ('sample', 'block', 'both')
 NS_PER_S = 1_000_000_000
+SPEED_PERIOD_NS = NS_PER_S // 10   # bearing/speed at 10 Hz of the node clock
+STATS_PERIOD_NS = 5 * NS_PER_S     # the stats line every 5 s
 
 
 def _scenario_field_value(name, value):
@@ -204,8 +206,9 @@ class SimulatorNode(Node):
         self._pace_k = 0
         self._cpu_sim = 0.0             # CPU seconds spent simulating / publishing
         self._cpu_pub = 0.0
-        self.speed_timer = self.create_timer(0.1, self._publish_speed)
-        self.stats_timer = self.create_timer(5.0, self._log_stats)
+        # the periodic speed and stats, ticking as timers made now would (see _ticks)
+        self._speed_next_ns = now + SPEED_PERIOD_NS
+        self._stats_next_ns = now + STATS_PERIOD_NS
         self._stop = threading.Event()
         self._failed = threading.Event()
         self._pacer = threading.Thread(target=self._pace, name=f'pace{self.get_namespace()}',
@@ -257,13 +260,26 @@ class SimulatorNode(Node):
         return min(MAX_SLEEP_S, max(TIMER_PERIOD_S, block_s))
 
     def _pace(self):
-        """Pacing thread: publish what is due, then sleep until the next burst."""
+        """
+        Pacing thread: publish what is due, the speed, the stats; sleep until the next of them.
+
+        The speed and the stats are done here, not by executor timers: each wake-up of the
+        process's one executor rebuilds its wait set over the entities of every bearing of
+        the process, so a 10 Hz timer per bearing cost each bearing more the more bearings
+        shared the process (8 bearings: 0.026 core per bearing in the executor alone).
+        """
         try:
+            next_burst = time.monotonic()
             while not self._stop.is_set() and self.context.ok():
                 t0 = time.monotonic()
-                if self._publish_due() >= self._cap():
-                    continue        # behind the clock: the next burst at once (each is capped)
-                self._stop.wait(max(0.0, t0 + self._burst_period_s() - time.monotonic()))
+                if t0 >= next_burst:
+                    behind = self._publish_due() >= self._cap()
+                    # behind the clock: the next burst at once (each is capped)
+                    next_burst = t0 if behind else t0 + self._burst_period_s()
+                tick_in = self._ticks()
+                wait = min(next_burst - time.monotonic(), tick_in)
+                if wait > 0.0:
+                    self._stop.wait(wait)
         except Exception:  # noqa: BLE001 - reported, and the process ends with an error
             if self.context.ok() and not self._stop.is_set():
                 self.get_logger().error('publishing stopped: ' + _exc_text())
@@ -301,11 +317,11 @@ class SimulatorNode(Node):
             c0 = time.process_time()
             _, acc = self.sim.step(n)
             c1 = time.process_time()
-            k = self._k + np.arange(n, dtype=np.int64)
+            k0 = self._k
             self._k += n
             try:
                 if self.settings.per_sample:
-                    self._publish_samples(self._stamps(k), acc)
+                    self._publish_samples(self._stamps(k0 + np.arange(n, dtype=np.int64)), acc)
                 if self.settings.blocks:
                     self._pending.append(acc)
                     self._flush_blocks()
@@ -387,9 +403,34 @@ class SimulatorNode(Node):
         self._stop_pacing()
         return super().destroy_node()
 
+    def _ticks(self) -> float:
+        """
+        Publish the speed and log the stats if their ticks have come; return s to the next.
+
+        The ticks of timers on the node clock: every ``SPEED_PERIOD_NS`` (and
+        ``STATS_PERIOD_NS``) from the node's start.
+        """
+        now = self.get_clock().now().nanoseconds
+        if now >= self._speed_next_ns:
+            self._publish_speed()
+            self._speed_next_ns = _next_tick(self._speed_next_ns, now, SPEED_PERIOD_NS)
+        if now >= self._stats_next_ns:
+            self._log_stats()
+            self._stats_next_ns = _next_tick(self._stats_next_ns, now, STATS_PERIOD_NS)
+        return (min(self._speed_next_ns, self._stats_next_ns) - now) * 1e-9
+
     def _publish_speed(self):
-        t = self.sim.time
-        self.speed_pub.publish(Float64(data=float(self.sim.scenario.speed_at([t])[0])))
+        with self._lock:
+            rpm = float(self.sim.scenario.speed_at([self.sim.time])[0])
+        self.speed_pub.publish(Float64(data=rpm))
+
+
+def _next_tick(due_ns, now_ns, period_ns):
+    """Return the tick after ``due_ns``, served at ``now_ns``: ticks missed are skipped."""
+    due_ns += period_ns
+    if due_ns <= now_ns:
+        due_ns += ((now_ns - due_ns) // period_ns + 1) * period_ns
+    return due_ns
 
 
 def _exc_text():

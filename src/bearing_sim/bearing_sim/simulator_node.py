@@ -65,6 +65,7 @@ TRANSPORTS = ('sample', 'block', 'both')
 NS_PER_S = 1_000_000_000
 SPEED_PERIOD_NS = NS_PER_S // 10   # bearing/speed at 10 Hz of the node clock
 STATS_PERIOD_NS = 5 * NS_PER_S     # the stats line every 5 s
+TICK_SLACK_S = SPEED_PERIOD_NS / NS_PER_S   # a tick waits for a burst at most this long
 
 
 def _scenario_field_value(name, value):
@@ -267,6 +268,8 @@ class SimulatorNode(Node):
         process's one executor rebuilds its wait set over the entities of every bearing of
         the process, so a 10 Hz timer per bearing cost each bearing more the more bearings
         shared the process (8 bearings: 0.026 core per bearing in the executor alone).
+        A tick is served at the next burst if that comes within a tick period (each
+        wake-up of the thread costs about 0.2 ms of CPU here), else the thread wakes for it.
         """
         try:
             next_burst = time.monotonic()
@@ -277,7 +280,7 @@ class SimulatorNode(Node):
                     # behind the clock: the next burst at once (each is capped)
                     next_burst = t0 if behind else t0 + self._burst_period_s()
                 tick_in = self._ticks()
-                wait = min(next_burst - time.monotonic(), tick_in)
+                wait = min(next_burst - time.monotonic(), tick_in + TICK_SLACK_S)
                 if wait > 0.0:
                     self._stop.wait(wait)
         except Exception:  # noqa: BLE001 - reported, and the process ends with an error
@@ -290,7 +293,10 @@ class SimulatorNode(Node):
         fs = self.scenario.sample_rate_hz
         cap = max(1, int(MAX_BATCH_S * fs))
         if not self.settings.per_sample:
-            cap = max(cap, self.settings.block_size)
+            # Blocks only: a burst wakes a block after the last, when a block and the
+            # sample or two of the sleep's overshoot are due. A cap of one block left
+            # those for a second, tiny burst at once: twice the bursts, as many steps.
+            cap = max(cap, 2 * self.settings.block_size)
         return cap
 
     def _due(self) -> int:

@@ -92,7 +92,7 @@ def _contact_force(x, y, ct, st, co, so, k, nexp, e):
     return fx, fy
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)    # bearings simulated in one process integrate in parallel
 def rk4_chunk(y0, h, n_steps, cth, sth, qx, qy, co, so, k, nexp, e, m, c, w,
               acc_out, state_out, store_state):
     """

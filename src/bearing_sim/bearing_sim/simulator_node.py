@@ -445,7 +445,9 @@ def _exc_text():
 
 
 def main(args=None):
-    return run_node(SimulatorNode, args, bearings=True)
+    # the executor only serves parameters; the EventsExecutor does not rebuild a wait set
+    # over every bearing's entities at each wake-up
+    return run_node(SimulatorNode, args, bearings=True, executor='events')
 
 
 if __name__ == '__main__':

@@ -425,8 +425,9 @@ def block_rows(res):
                              f'{r["sim_lag_ms_max"]:.0f} ms; total {r["cpu_cores_total"]:.2f} '
                              f'cores, RSS {(r.get("rss_mb_total") or 0) / 1024:.1f} GB; '
                              f'{_load([r])}',
-                     'ratio': '', 'goal': '≤ 0.05 core per bearing',
-                     'met': _met(c['median'] <= 0.05)})
+                     'ratio': '', 'goal': '≤ 0.05 core per bearing, carried',
+                     # a CPU figure of bearings that were not carried is no answer
+                     'met': _met(r['carried'] and c['median'] <= 0.05)})
     m = res.get('max_sets_carried')
     rows.append({'item': '5 scale',
                  'figure': f'block transport at {rate / 1000:g} kHz: bearings carried with '
@@ -598,7 +599,11 @@ def main(argv=None):
     if a.docs:
         note = machine_note(m, a.quick, out['wall_s'])
         earlier = [f'{n} at {i["time_utc"]}' for n, i in parts.items() if i.get('reused')]
-        if earlier:
+        if earlier and len(earlier) == len(parts):
+            note = (f'{m["time_utc"]}: the table rebuilt from earlier invocations, nothing '
+                    f'measured now ({m["nproc"]} cores, {m["cpu_model"]}); measured: '
+                    + ', '.join(earlier) + '. The load over each part is in its rows.')
+        elif earlier:
             note += (' Measured in an earlier invocation (load average at its start in its '
                      'rows): ' + ', '.join(earlier) + '.')
         write_docs(Path(a.docs), note, md)

@@ -84,7 +84,10 @@ def test_block_rows_give_cpu_per_bearing_and_the_largest_number_carried():
     one, eight, _, last = rows
     assert one['measured'].startswith('0.040 [0.040–0.040] = 0.020 + 0.013 + 0.007')
     assert one['met'] == '**yes**' and eight['met'] == '**no**'
-    assert one['goal'] == '≤ 0.05 core per bearing'
+    assert one['goal'] == '≤ 0.05 core per bearing, carried'
+    # cheap enough but not carried: not met
+    res['runs'][2]['cpu_cores_per_set'] = {'median': 0.04, 'min': 0.04, 'max': 0.04}
+    assert run_all.block_rows(res)[2]['met'] == '**no**'
     assert 'carried 8/8, windows OK 48/48' in eight['peer'] and 'RSS 4.7 GB' in eight['peer']
     assert 'load 1.0–2.5' in eight['peer']
     assert last['measured'] == '8 (tried 1, 8, 16)' and last['goal'] == '≥ 24'

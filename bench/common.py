@@ -115,6 +115,24 @@ def cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
+def thread_cpu_seconds(pid):
+    """
+    User + system CPU seconds of each thread of ``pid``, summed by thread name.
+
+    Threads of one name (Fast DDS's ``dds.shm.*`` receivers, numba's workers) are added
+    together; a thread that ended is missing.
+    """
+    out = {}
+    for task in Path(f'/proc/{pid}/task').iterdir():
+        try:
+            name, rest = task.joinpath('stat').read_text().split('(', 1)[1].rsplit(')', 1)
+        except OSError:
+            continue                       # the thread ended while being read
+        fields = rest.split()
+        out[name] = out.get(name, 0.0) + (int(fields[11]) + int(fields[12]))
+    return {k: v / os.sysconf('SC_CLK_TCK') for k, v in out.items()}
+
+
 def rss_mb(pid, key='VmRSS'):
     """Return the resident set size (``VmRSS``, or ``VmHWM`` for the peak) of ``pid`` in MB."""
     for line in Path(f'/proc/{pid}/status').read_text().splitlines():

@@ -4,6 +4,7 @@ The simulator's publishing cost and lag over time, against one kind of reader.
 
     python bench/writer_cost.py [--reader none|count|features] [--rate 24000]
                                 [--seconds 40] [--set K=V ...]
+                                [--stall-at 20 --stall-for 1.0]
 
 One simulator (per-sample transport) at ``--rate`` and, on the same leased loopback
 domain, no reader, a reader that only counts (a raw subscription taken in a loop: no
@@ -13,19 +14,30 @@ behind the clock and the simulator's CPU per published sample (all its threads, 
 DDS's included; cumulative), with the load average at start and end. ``--set K=V`` adds
 an environment variable to every process (upper case, e.g.
 ``FASTRTPS_DEFAULT_PROFILES_FILE=/path/profile.xml``: the deployment's own profile) or a
-feature node parameter (``features.compute_threads=1``). Nothing is asserted.
+feature node parameter (``features.compute_threads=1``).
+
+``--stall-for D`` stops the reader (SIGSTOP, every thread, Fast DDS's receivers included)
+for ``D`` seconds at ``--stall-at``: a reader stall of known length, as a window's analysis
+burst makes one on a loaded machine. The simulator's CPU by thread (from
+``/proc/<pid>/task``) is then printed for the span before the stall and for the span from
+5 s after it to the end, so a writer that changes its sending path after the stall shows
+which threads took the extra CPU. Nothing is asserted.
 """
 import argparse
 import os
 from pathlib import Path
 import re
+import signal
 import subprocess
 import sys
 import time
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
 for _pkg in ('bearing_msgs_py', 'bearing_sim'):
     sys.path.insert(0, str(HERE.parent / 'src' / _pkg))
+
+from common import thread_cpu_seconds  # noqa: E402
 
 STATS = re.compile(r'published (\d+) samples in ([\d.]+) s.*lag ([-\d.]+) ms; cpu simulate '
                    r'([\d.]+) s, publish ([\d.]+) s')
@@ -56,7 +68,13 @@ def main(argv=None):
     ap.add_argument('--rate', type=float, default=24000.0)
     ap.add_argument('--seconds', type=float, default=40.0)
     ap.add_argument('--set', nargs='*', default=[], metavar='K=V')
+    ap.add_argument('--stall-at', type=float, default=20.0,
+                    help='seconds after the simulator started')
+    ap.add_argument('--stall-for', type=float, default=0.0,
+                    help='seconds the reader is stopped (0: no stall)')
     a = ap.parse_args(argv)
+    if a.stall_for and (a.reader == 'none' or not 0 < a.stall_at < a.seconds - 10):
+        ap.error('a stall needs a reader and --stall-at inside the run, 10 s before its end')
     pairs = dict(s.split('=', 1) for s in a.set)
     extra = {k: v for k, v in pairs.items() if k.isupper()}
     feat = [x for k, v in pairs.items() if k.startswith('features.')
@@ -77,7 +95,21 @@ def main(argv=None):
                           args=['--ros-args', '-p', f'sample_rate_hz:={a.rate}'])
         sim.wait_for_output('simulating', timeout=120)
         load0 = os.getloadavg()
-        time.sleep(a.seconds)
+        start = t0 = time.monotonic()
+        threads0 = thread_cpu_seconds(sim.pid)
+        spans = []
+        if a.stall_for:
+            time.sleep(a.stall_at)
+            spans.append(('before the stall', t0, threads0, time.monotonic(),
+                          thread_cpu_seconds(sim.pid)))
+            os.kill(reader.pid, signal.SIGSTOP)
+            time.sleep(a.stall_for)
+            os.kill(reader.pid, signal.SIGCONT)
+            time.sleep(5.0)
+            t0, threads0 = time.monotonic(), thread_cpu_seconds(sim.pid)
+        time.sleep(max(0.0, start + a.seconds - time.monotonic()))
+        spans.append(('after the stall' if a.stall_for else 'the run', t0, threads0,
+                      time.monotonic(), thread_cpu_seconds(sim.pid)))
         load1 = os.getloadavg()
         sim.stop()
         tail = ''
@@ -87,7 +119,8 @@ def main(argv=None):
         elif reader is not None:
             reader.terminate()
             reader.wait()
-    print(f'reader {a.reader}, {a.rate:g} Hz, set {pairs}; load {load0[0]:.2f} -> '
+    stall = f', reader stopped {a.stall_for:g} s at {a.stall_at:g} s' if a.stall_for else ''
+    print(f'reader {a.reader}, {a.rate:g} Hz, set {pairs}{stall}; load {load0[0]:.2f} -> '
           f'{load1[0]:.2f}')
     for line in sim.output().splitlines():
         m = STATS.search(line)
@@ -97,6 +130,12 @@ def main(argv=None):
                   f'cpu {float(pub) / max(int(n), 1) * 1e6:5.1f} us/sample')
     for line in tail:
         print(line)
+    for what, t0, c0, t1, c1 in spans:
+        cores = {k: (c1[k] - c0.get(k, 0.0)) / (t1 - t0) for k in c1}
+        busy = ', '.join(f'{k} {v:.3f}' for k, v in sorted(cores.items(), key=lambda kv: -kv[1])
+                         if v >= 0.005)
+        print(f'simulator threads, {what} ({t1 - t0:.0f} s), cores: total '
+              f'{sum(cores.values()):.3f}: {busy}')
     return 0
 
 

@@ -203,7 +203,7 @@ def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, compute_threads=0,
     share three processes (``simulator``, ``features`` and ``health`` each with
     ``--bearings``); a set's CPU and memory are then its process's divided by ``n_sets``.
     """
-    from bearing_msgs_py.rosenv import DomainLease, isolated_env, NodeProcess
+    from bearing_msgs_py.rosenv import DomainLease, isolated_env
     namespaces = [f'/bench/b{i}' for i in range(n_sets)]
     procs = {}                                    # (ns, name) -> NodeProcess
     res = {'n_sets': n_sets, 'sample_rate_hz': rate_hz, 'duration_s': duration_s,
@@ -212,34 +212,15 @@ def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, compute_threads=0,
            'load_avg_start': None}
     state = tempfile.TemporaryDirectory(prefix='bench_health_')
     lease = DomainLease()
-    watcher = shared = None
+    watcher = None
+    shared = {}
     try:
         env = isolated_env(lease.domain_id)
         watcher = Watcher(lease.domain_id, namespaces)
         t_start = time.monotonic()
-        if per_process:
-            shared = _run_shared(procs, env, namespaces, rate_hz, window_s, compute_threads,
-                                 state.name, sim_params, feature_params)
-        for i, ns in enumerate(namespaces if not per_process else ()):
-            procs[ns, 'health'] = NodeProcess('bearing_health', 'health', env=env, args=_ros_args(
-                {'bearing_id': f'b{i}', 'state_dir': state.name}, ns))
-            procs[ns, 'features'] = NodeProcess(
-                'bearing_features', 'features', env=env,
-                args=_ros_args({'window_s': window_s, 'compute_threads': compute_threads,
-                                **(feature_params or {})}, ns))
-        for (ns, name), p in procs.items() if not per_process else ():
-            text = "bearing '" if name == 'health' else 'waiting for'
-            if not p.wait_for_output(text, timeout=STARTUP_TIMEOUT_S):
-                raise RuntimeError(f'{ns} {name} did not start:\n{p.output()[-2000:]}')
-        for ns in namespaces if not per_process else ():
-            procs[ns, 'simulator'] = NodeProcess(
-                'bearing_sim', 'simulator', env=env,
-                args=_ros_args({'sample_rate_hz': float(rate_hz), 'realtime_factor': 1.0,
-                                'speed_rpm': 1500.0, **(sim_params or {})}, ns))
-        for ns in namespaces if not per_process else ():
-            p = procs[ns, 'simulator']
-            if not p.wait_for_output('simulating', timeout=STARTUP_TIMEOUT_S):
-                raise RuntimeError(f'{ns} simulator did not start:\n{p.output()[-2000:]}')
+        start = _run_shared if per_process else _run_separate
+        start(procs, shared, env, namespaces, rate_hz, window_s, compute_threads, state.name,
+              sim_params, feature_params)
         res['startup_s'] = time.monotonic() - t_start
         time.sleep(1.0)                               # discovery settles; the first batches flow
         res['load_avg_start'] = list(__import__('os').getloadavg())
@@ -265,8 +246,8 @@ def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, compute_threads=0,
         for ns in namespaces:
             procs[ns, 'features'].stop()
             procs[ns, 'health'].stop()
-        for name in ('simulator', 'features', 'health') if per_process else ():
-            shared[name].stop()
+        for p in shared.values():
+            p.stop()
         indices, health = watcher.snapshot()
         res['wall_s'] = wall
         res['sets'] = []
@@ -288,7 +269,7 @@ def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, compute_threads=0,
     finally:
         for p in procs.values():
             p.stop()
-        for p in (shared or {}).values():
+        for p in shared.values():
             p.stop()
         if watcher is not None:
             watcher.close()
@@ -299,10 +280,39 @@ def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, compute_threads=0,
     return res
 
 
-def _run_shared(procs, env, namespaces, rate_hz, window_s, compute_threads, state_dir,
+def _run_separate(procs, shared, env, namespaces, rate_hz, window_s, compute_threads,
+                  state_dir, sim_params, feature_params):
+    """Start a simulator, features and health process per bearing into ``procs``."""
+    from bearing_msgs_py.rosenv import NodeProcess
+    for i, ns in enumerate(namespaces):
+        procs[ns, 'health'] = NodeProcess('bearing_health', 'health', env=env, args=_ros_args(
+            {'bearing_id': f'b{i}', 'state_dir': state_dir}, ns))
+        procs[ns, 'features'] = NodeProcess(
+            'bearing_features', 'features', env=env,
+            args=_ros_args({'window_s': window_s, 'compute_threads': compute_threads,
+                            **(feature_params or {})}, ns))
+    for (ns, name), p in procs.items():
+        text = "bearing '" if name == 'health' else 'waiting for'
+        if not p.wait_for_output(text, timeout=STARTUP_TIMEOUT_S):
+            raise RuntimeError(f'{ns} {name} did not start:\n{p.output()[-2000:]}')
+    for ns in namespaces:
+        procs[ns, 'simulator'] = NodeProcess(
+            'bearing_sim', 'simulator', env=env,
+            args=_ros_args({'sample_rate_hz': float(rate_hz), 'realtime_factor': 1.0,
+                            'speed_rpm': 1500.0, **(sim_params or {})}, ns))
+    for ns in namespaces:
+        if not procs[ns, 'simulator'].wait_for_output('simulating', timeout=STARTUP_TIMEOUT_S):
+            raise RuntimeError(f'{ns} simulator did not start:\n'
+                               f'{procs[ns, "simulator"].output()[-2000:]}')
+
+
+def _run_shared(procs, shared, env, namespaces, rate_hz, window_s, compute_threads, state_dir,
                 sim_params, feature_params):
-    """Start the three ``--bearings`` processes; fill ``procs`` with each bearing's share."""
-    shared = {}
+    """
+    Start the three ``--bearings`` processes into ``shared``.
+
+    ``procs`` gets each bearing's share of them.
+    """
     shared['health'] = start_shared(env, namespaces, 'bearing_health', 'health',
                                     {'state_dir': state_dir}, state_dir)
     shared['features'] = start_shared(env, namespaces, 'bearing_features', 'features', {
@@ -317,7 +327,6 @@ def _run_shared(procs, env, namespaces, rate_hz, window_s, compute_threads, stat
     for ns in namespaces:
         for name, p in shared.items():
             procs[ns, name] = _Share(p, ns)
-    return shared
 
 
 def _set_figures(ns, procs, cpu0, cpu1, wall, mem, idx, health, t0, t1, rate_hz,

@@ -6,22 +6,29 @@
   sample at 24 kHz needs (docs/dds_profile.md has the measurements):
 
   * a deep shared-memory port queue: the default 512 messages are 21 ms at 24 kHz; a
-    reader that stalls longer overflows it and every lost message is repaired;
+    reader that stalls longer overflows it and every lost message is repaired
+    (65536 slots: 2.7 s at 24 kHz);
+  * writers that grow their lists of samples not yet acknowledged in steps of 512
+    (extra_samples; the default 1): Fast DDS keeps one such list per matched reader and
+    grows it by extra_samples entries, copying it whole, each time it is full. With
+    steps of 1, every sample published while a reader was behind copied the whole list
+    (tens of thousands of entries at 24 kHz), the writer fell behind the clock, the list
+    kept growing, and it never recovered from a reader stalled for 0.4 s;
   * writers that ask for acknowledgements every 100 ms instead of every 3 s: at 24 kHz,
     3 s are 72000 samples, more than the sample topic's depth (50000), so the history
     filled with unacknowledged samples, each publish paid for evicting one, and the
     simulator fell behind the clock for good.
 
-  The segment (a writer's buffers, allocated as used) holds what the queues reference:
-  about 200 bytes per queued sample message.
+  The segment (a writer's buffers) holds what the queues reference: about 200 bytes per
+  queued sample message.
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <transport_descriptors>
     <transport_descriptor>
       <transport_id>bearing_shm</transport_id>
       <type>SHM</type>
-      <segment_size>4194304</segment_size>
-      <port_queue_capacity>16384</port_queue_capacity>
+      <segment_size>16777216</segment_size>
+      <port_queue_capacity>65536</port_queue_capacity>
     </transport_descriptor>
     <transport_descriptor>
       <transport_id>bearing_udp_loopback</transport_id>
@@ -52,6 +59,11 @@
     </rtps>
   </participant>
   <data_writer profile_name="bearing_writer" is_default_profile="true">
+    <topic>
+      <resourceLimitsQos>
+        <extra_samples>512</extra_samples>
+      </resourceLimitsQos>
+    </topic>
     <times>
       <heartbeatPeriod>
         <sec>0</sec>

@@ -101,13 +101,27 @@ def test_use_profile_sets_the_environment_it_is_given(tmp_path, monkeypatch):
     assert own == {PROFILE_VAR: '/etc/plant/fastdds.xml'}
 
 
-def test_writers_ask_for_acknowledgements_before_the_sample_history_fills():
-    from bearing_msgs_py import qos
+def _default_writer():
     writer = [w for w in _tree().findall('p:data_writer', NS)
               if w.get('is_default_profile') == 'true']
     assert len(writer) == 1
-    hb = writer[0].find('p:times/p:heartbeatPeriod', NS)
+    return writer[0]
+
+
+def test_writers_ask_for_acknowledgements_before_the_sample_history_fills():
+    from bearing_msgs_py import qos
+    hb = _default_writer().find('p:times/p:heartbeatPeriod', NS)
     period = int(hb.findtext('p:sec', namespaces=NS)) + int(
         hb.findtext('p:nanosec', namespaces=NS)) * 1e-9
     # samples published between two heartbeats at the highest rate the pipeline carries
     assert 0 < period and 25600 * period < qos.SAMPLES_DEPTH / 10
+
+
+def test_writers_grow_their_lists_of_unacknowledged_samples_in_large_steps():
+    # Fast DDS grows a writer's per-reader list by extra_samples entries, copying it whole;
+    # with steps of 1 a reader behind by a full sample history made every publish copy it
+    from bearing_msgs_py import qos
+    extra = int(_default_writer().findtext('p:topic/p:resourceLimitsQos/p:extra_samples',
+                                           namespaces=NS))
+    # a full history copied at most once per 1 % of it: about 100 entries per publish
+    assert 100 * extra >= qos.SAMPLES_DEPTH

@@ -246,8 +246,9 @@ def run_sets(n_sets, rate_hz, duration_s, window_s=10.0, compute_threads=0,
         for ns in namespaces:
             procs[ns, 'features'].stop()
             procs[ns, 'health'].stop()
-        for p in shared.values():
-            p.stop()
+        for name in ('simulator', 'features', 'health'):   # the simulator's last block first
+            if name in shared:
+                shared[name].stop()
         indices, health = watcher.snapshot()
         res['wall_s'] = wall
         res['sets'] = []

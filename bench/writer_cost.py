@@ -42,11 +42,12 @@ from common import thread_cpu_seconds  # noqa: E402
 STATS = re.compile(r'published (\d+) samples in ([\d.]+) s.*lag ([-\d.]+) ms; cpu simulate '
                    r'([\d.]+) s, publish ([\d.]+) s')
 COUNT_READER = '''
-import sys, time
+import signal, sys, time
 import rclpy
 from bearing_msgs_py import qos, topics
 from geometry_msgs.msg import Vector3Stamped
 rclpy.init()
+signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))  # rclpy's handler would not end the loop
 node = rclpy.create_node('count_reader')
 sub = node.create_subscription(Vector3Stamped, topics.ACCEL, lambda m: None,
                                qos.SAMPLES_QOS, raw=True)

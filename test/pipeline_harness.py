@@ -34,6 +34,7 @@ def ros_args(params, extra=()):
 @dataclass
 class Seen:
     health: list = field(default_factory=list)       # HealthReport
+    health_rx: list = field(default_factory=list)    # time.monotonic() each one arrived
     alarms: list = field(default_factory=list)
     diagnostics: list = field(default_factory=list)  # lists of HealthReport
     indices: list = field(default_factory=list)      # dicts
@@ -51,9 +52,7 @@ class Monitor:
         self.seen = Seen()
         self._lock = threading.Lock()
         n = self.node
-        n.create_subscription(DiagnosticStatus, topics.HEALTH,
-                              lambda m: self._add(self.seen.health, status_to_report(m)),
-                              qos.HEALTH_QOS)
+        n.create_subscription(DiagnosticStatus, topics.HEALTH, self._on_health, qos.HEALTH_QOS)
         n.create_subscription(DiagnosticStatus, topics.ALARMS,
                               lambda m: self._add(self.seen.alarms, status_to_report(m)),
                               qos.ALARMS_QOS)
@@ -73,6 +72,11 @@ class Monitor:
     def _add(self, seq, item):
         with self._lock:
             seq.append(item)
+
+    def _on_health(self, msg):
+        with self._lock:
+            self.seen.health.append(status_to_report(msg))
+            self.seen.health_rx.append(time.monotonic())
 
     def _spin(self):
         while not self._stop.is_set() and self.context.ok():

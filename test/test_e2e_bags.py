@@ -175,14 +175,23 @@ def test_fault_appearing_part_way_is_ok_before_and_alarms_after(state):
 
 
 def test_diagnostics_carry_the_health_status_under_the_node_name(state):
-    # a period shorter than the 1 s windows mirrors every status
-    seen = run('outer_large', state, 5, health={'diagnostic_updater.period': 0.25})
+    period = 0.25
+    seen = run('outer_large', state, 5, health={'diagnostic_updater.period': period})
     diag = [d for arr in seen.diagnostics for d in arr]
     # diagnostic_updater's naming: unique per node, '<fully qualified node name>: <task>'
     assert {d.name for d in diag} == {'/bearing_health: bearing health'}
     assert all('age_s' in d.values for d in diag)
     published = {(d.level, d.message, d.hardware_id) for d in diag}
-    for report in seen.health:
+    statuses = {(r.level, r.message, r.hardware_id) for r in seen.health}
+    # nothing but the statuses (and the node's own Stale before the first one)
+    assert {d for d in published if d[0] != Level.STALE} <= statuses, published - statuses
+    # /diagnostics carries the latest status once a period: a status replaced within two
+    # periods (two windows analysed back to back on a busy machine) may never be the latest
+    # when the period comes; every status that stayed the latest longer is mirrored.
+    rx = seen.health_rx + [float('inf')]
+    lasting = [r for i, r in enumerate(seen.health) if rx[i + 1] - rx[i] > 2 * period]
+    assert len(lasting) >= 3, [round(b - a, 2) for a, b in zip(rx, rx[1:])]
+    for report in lasting:
         assert (report.level, report.message, report.hardware_id) in published, report
 
 

@@ -109,10 +109,15 @@ def machine():
             'time_utc': time.strftime('%Y-%m-%dT%H:%M:%SZ', time.gmtime())}
 
 
+def _stat_cpu_seconds(stat):
+    """User + system CPU seconds in the text of a /proc ``stat`` file (after the name)."""
+    fields = stat.rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
 def cpu_seconds(pid):
     """User + system CPU seconds of process ``pid`` (all its threads), from /proc/<pid>/stat."""
-    fields = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+    return _stat_cpu_seconds(Path(f'/proc/{pid}/stat').read_text())
 
 
 def thread_cpu_seconds(pid):
@@ -125,12 +130,12 @@ def thread_cpu_seconds(pid):
     out = {}
     for task in Path(f'/proc/{pid}/task').iterdir():
         try:
-            name, rest = task.joinpath('stat').read_text().split('(', 1)[1].rsplit(')', 1)
+            stat = task.joinpath('stat').read_text()
         except OSError:
             continue                       # the thread ended while being read
-        fields = rest.split()
-        out[name] = out.get(name, 0.0) + (int(fields[11]) + int(fields[12]))
-    return {k: v / os.sysconf('SC_CLK_TCK') for k, v in out.items()}
+        name = stat.split('(', 1)[1].rsplit(')', 1)[0]
+        out[name] = out.get(name, 0.0) + _stat_cpu_seconds(stat)
+    return out
 
 
 def rss_mb(pid, key='VmRSS'):

@@ -4,7 +4,7 @@ The simulator's publishing cost and lag over time, against one kind of reader.
 
     python bench/writer_cost.py [--reader none|count|features] [--rate 24000]
                                 [--seconds 40] [--set K=V ...]
-                                [--stall-at 20 --stall-for 1.0]
+                                [--stall-at 20 --stall-for 1.0 | --kill-at 20]
 
 One simulator (per-sample transport) at ``--rate`` and, on the same leased loopback
 domain, no reader, a reader that only counts (a raw subscription taken in a loop: no
@@ -21,7 +21,9 @@ for ``D`` seconds at ``--stall-at``: a reader stall of known length, as a window
 burst makes one on a loaded machine. The simulator's CPU by thread (from
 ``/proc/<pid>/task``) is then printed for the span before the stall and for the span from
 5 s after it to the end, so a writer that changes its sending path after the stall shows
-which threads took the extra CPU. Nothing is asserted.
+which threads took the extra CPU. ``--kill-at S`` ends the reader with SIGKILL at ``S``
+instead (a crashed node: the simulator's Fast DDS drops it only when its participant's
+lease runs out); the span after it starts at once. Nothing is asserted.
 """
 import argparse
 import os
@@ -73,9 +75,13 @@ def main(argv=None):
                     help='seconds after the simulator started')
     ap.add_argument('--stall-for', type=float, default=0.0,
                     help='seconds the reader is stopped (0: no stall)')
+    ap.add_argument('--kill-at', type=float, default=0.0,
+                    help='seconds after the simulator started; the reader is killed (SIGKILL)')
     a = ap.parse_args(argv)
     if a.stall_for and (a.reader == 'none' or not 0 < a.stall_at < a.seconds - 10):
         ap.error('a stall needs a reader and --stall-at inside the run, 10 s before its end')
+    if a.kill_at and (a.reader == 'none' or a.stall_for or not 0 < a.kill_at < a.seconds):
+        ap.error('--kill-at needs a reader, no stall, and a time inside the run')
     pairs = dict(s.split('=', 1) for s in a.set)
     extra = {k: v for k, v in pairs.items() if k.isupper()}
     feat = [x for k, v in pairs.items() if k.startswith('features.')
@@ -108,9 +114,15 @@ def main(argv=None):
             os.kill(reader.pid, signal.SIGCONT)
             time.sleep(5.0)
             t0, threads0 = time.monotonic(), thread_cpu_seconds(sim.pid)
+        elif a.kill_at:
+            time.sleep(a.kill_at)
+            t0, threads1 = time.monotonic(), thread_cpu_seconds(sim.pid)
+            spans.append(('before the kill', start, threads0, t0, threads1))
+            threads0 = threads1
+            os.kill(reader.pid, signal.SIGKILL)
         time.sleep(max(0.0, start + a.seconds - time.monotonic()))
-        spans.append(('after the stall' if a.stall_for else 'the run', t0, threads0,
-                      time.monotonic(), thread_cpu_seconds(sim.pid)))
+        after = 'after the stall' if a.stall_for else 'after the kill' if a.kill_at else 'the run'
+        spans.append((after, t0, threads0, time.monotonic(), thread_cpu_seconds(sim.pid)))
         load1 = os.getloadavg()
         sim.stop()
         tail = ''
@@ -120,7 +132,8 @@ def main(argv=None):
         elif reader is not None:
             reader.terminate()
             reader.wait()
-    stall = f', reader stopped {a.stall_for:g} s at {a.stall_at:g} s' if a.stall_for else ''
+    stall = (f', reader stopped {a.stall_for:g} s at {a.stall_at:g} s' if a.stall_for else
+             f', reader killed at {a.kill_at:g} s' if a.kill_at else '')
     print(f'reader {a.reader}, {a.rate:g} Hz, set {pairs}{stall}; load {load0[0]:.2f} -> '
           f'{load1[0]:.2f}')
     for line in sim.output().splitlines():

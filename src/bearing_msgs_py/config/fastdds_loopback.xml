@@ -17,7 +17,12 @@
   * writers that ask for acknowledgements every 100 ms instead of every 3 s: at 24 kHz,
     3 s are 72000 samples, more than the sample topic's depth (50000), so the history
     filled with unacknowledged samples, each publish paid for evicting one, and the
-    simulator fell behind the clock for good.
+    simulator fell behind the clock for good;
+  * participants that drop a peer silent for 4 s (lease 4 s, announced every 1 s; the
+    defaults 20 s and 3 s): until a crashed reader's lease runs out, every sample sent to
+    it re-opens its dead shared-memory port, a few milliseconds each, so a 24 kHz writer
+    fell 20 s behind the clock, and a reader restarted in that time on the same port
+    could stay deaf.
 
   The segment (a writer's buffers) holds what the queues reference: about 200 bytes per
   queued sample message.
@@ -43,6 +48,10 @@
   <participant profile_name="bearing_loopback" is_default_profile="true">
     <rtps>
       <builtin>
+        <discovery_config>
+          <leaseDuration><sec>4</sec><nanosec>0</nanosec></leaseDuration>
+          <leaseAnnouncement><sec>1</sec><nanosec>0</nanosec></leaseAnnouncement>
+        </discovery_config>
         <!-- a unicast locator and no multicast one: no multicast discovery -->
         <metatrafficUnicastLocatorList>
           <locator><udpv4><address>127.0.0.1</address></udpv4></locator>

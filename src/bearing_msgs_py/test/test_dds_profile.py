@@ -62,6 +62,22 @@ def test_the_shared_memory_queue_holds_more_than_the_default():
     assert segment >= 200 * capacity      # room for the messages the queue references
 
 
+def _seconds(element):
+    return int(element.findtext('p:sec', namespaces=NS)) + int(
+        element.findtext('p:nanosec', default='0', namespaces=NS)) * 1e-9
+
+
+def test_a_crashed_peer_is_dropped_within_seconds():
+    # Until a crashed reader's lease runs out, each sample sent to it re-opens its dead
+    # shared-memory port: a 24 kHz writer fell 20 s behind with Fast DDS's 20 s lease
+    # (docs/dds_profile.md, "A reader that dies").
+    disc = _tree().find('p:participant/p:rtps/p:builtin/p:discovery_config', NS)
+    lease = _seconds(disc.find('p:leaseDuration', NS))
+    announce = _seconds(disc.find('p:leaseAnnouncement', NS))
+    assert 0 < lease <= 5.0, lease
+    assert 0 < 3 * announce <= lease, (announce, lease)   # three announcements may be late
+
+
 @pytest.mark.parametrize('rng', [None, '', 'LOCALHOST'])
 def test_the_profile_is_used_when_the_deployment_configured_nothing(rng, tmp_path):
     env = {} if rng is None else {dds_profile.RANGE_ENV: rng}

@@ -38,6 +38,7 @@ parameters of its fully qualified name (``/m1/de/features:``) and its own worker
 """
 
 from dataclasses import replace
+import os
 import sys
 import threading
 import time
@@ -87,6 +88,11 @@ PARAMS = (
           'threads sharing the correlation-dimension pair pass; 0 = every core, divided '
           'among the bearings of the process (--bearings); read once at start',
           (0, 256), read_only=True),
+    Param('worker_nice', 10,
+          'niceness added to the analysis thread (decoding, windows, indices) and the threads '
+          'it starts: on a busy machine the analysis waits, not the intake and its DDS '
+          'threads; 0 = the priority of the intake; read once at start', (0, 19),
+          read_only=True),
     Param('analysis_rate_hz', 0.0,
           '0 = analyse at the stream rate; else integer multiples of this rate are decimated '
           'to it first (6000 = the thesis, at the cost of the band above 3 kHz)', (0.0, 1.0e6)),
@@ -136,6 +142,26 @@ def imu_qos(reliability):
 def build_config(vals):
     """Return the stream settings of parameter values (StreamConfig raises ValueError)."""
     return StreamConfig(**{k: v for k, v in vals.items() if k != 'executor'})
+
+
+def lower_thread_priority(increment):
+    """
+    Add ``increment`` to the calling thread's niceness (at most 19); return the new niceness.
+
+    On Linux niceness belongs to each thread and the threads it starts inherit it, so the
+    analysis thread and its correlation-dimension pool yield the CPU to the intake and to
+    Fast DDS's threads. Returns None when the platform has no per-thread niceness (or for
+    an ``increment`` of 0, which changes nothing).
+    """
+    if increment <= 0 or not sys.platform.startswith('linux'):
+        return None
+    tid = threading.get_native_id()
+    try:
+        os.setpriority(os.PRIO_PROCESS, tid,
+                       min(19, os.getpriority(os.PRIO_PROCESS, tid) + int(increment)))
+        return os.getpriority(os.PRIO_PROCESS, tid)
+    except OSError:
+        return None
 
 
 def missing_samples(stamps_ns, prev_ns=None, period_ns=None):
@@ -289,6 +315,10 @@ class FeaturesNode(Node):
                                               float(self.config.speed_rpm))
 
     def _work(self):
+        nice = lower_thread_priority(self.config.worker_nice)
+        if nice is None and self.config.worker_nice:
+            self.get_logger().warning('worker_nice: the analysis thread runs at the priority '
+                                      'of the intake (no per-thread niceness here)')
         while not self._stop.is_set():
             self._stop.wait(POLL_S)
             try:

@@ -86,6 +86,8 @@ class StreamConfig:
         Sample input read (:data:`bearing_features.intake.INPUTS`).
     imu_reliability : str
         QoS reliability of the Imu subscription ('reliable' or 'best_effort').
+    worker_nice : int
+        Niceness added to the analysis thread and the threads it starts (0-19).
 
     """
 
@@ -105,6 +107,7 @@ class StreamConfig:
     foundation: str = 'rigid'
     sample_input: str = 'auto'
     imu_reliability: str = 'reliable'
+    worker_nice: int = 10
 
     def __post_init__(self):
         for name in ('window_s', 'hop_s', 'speed_rpm', 'speed_timeout_s', 'analysis_rate_hz'):
@@ -120,6 +123,9 @@ class StreamConfig:
         if not (isinstance(self.compute_threads, int) and self.compute_threads >= 0):
             raise ValueError(f'compute_threads must be an integer >= 0, got '
                              f'{self.compute_threads!r}')
+        if not (isinstance(self.worker_nice, int) and 0 <= self.worker_nice <= 19):
+            raise ValueError(f'worker_nice must be an integer from 0 to 19, got '
+                             f'{self.worker_nice!r}')
         if not (isinstance(self.reference_windows, int) and self.reference_windows >= 1):
             raise ValueError(f'reference_windows must be an integer >= 1, got '
                              f'{self.reference_windows!r}')

@@ -13,6 +13,7 @@
     speed_timeout_s: 2.0
     analysis_rate_hz: 0.0    # 0 = the stream rate; 6000 = decimate to the thesis's 6 kHz
     compute_threads: 0    # correlation-dimension threads; 0 = every core (shared: --bearings)
+    worker_nice: 10       # the analysis yields the CPU to the intake; 0 = same priority
     executor: events      # or single (SingleThreadedExecutor)
     frame_id: ""          # "" = accept the first frame id received
     reference_windows: 10     # nie_ref: windows per speed bin averaged into the reference RMS

@@ -14,6 +14,9 @@
 
 """The feature node in its own process: samples in, one index vector per window out."""
 
+import os
+from pathlib import Path
+import threading
 import time
 
 import numpy as np
@@ -97,6 +100,40 @@ class _Probe:
         rclpy.shutdown(context=self.ctx)
 
 
+def _thread_nice(pid):
+    """Niceness of each thread of ``pid``, by thread id (``/proc/<pid>/task/*/stat`` field 19)."""
+    out = {}
+    for task in Path(f'/proc/{pid}/task').iterdir():
+        try:
+            stat = task.joinpath('stat').read_text()
+        except OSError:
+            continue
+        out[int(task.name)] = int(stat.rsplit(')', 1)[1].split()[16])
+    return out
+
+
+def test_lowering_a_threads_priority_leaves_the_caller_and_passes_to_its_threads():
+    from bearing_features.features_node import lower_thread_priority
+    base = os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
+    seen = {}
+
+    def lowered():
+        seen['returned'] = lower_thread_priority(7)
+        seen['own'] = os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
+        child = threading.Thread(target=lambda: seen.update(
+            child=os.getpriority(os.PRIO_PROCESS, threading.get_native_id())))
+        child.start()
+        child.join()
+
+    t = threading.Thread(target=lowered)
+    t.start()
+    t.join()
+    want = min(19, base + 7)
+    assert seen == {'returned': want, 'own': want, 'child': want}
+    assert os.getpriority(os.PRIO_PROCESS, threading.get_native_id()) == base
+    assert lower_thread_priority(0) is None
+
+
 def _signal(n, fs=FS, seed=0):
     t = np.arange(n) / fs
     rng = np.random.default_rng(seed)
@@ -139,6 +176,12 @@ def test_node_publishes_one_index_vector_per_window_and_refuses_bad_parameters(f
                     assert v['rms'] == pytest.approx(1.5, rel=0.05)
                 np.testing.assert_allclose(
                     np.diff([v['window_end_s'] for v in vecs]), 1.0, atol=1e-3)
+                # The analysis yields the CPU: its thread runs worker_nice (10) above the
+                # intake (the main thread, which spins the executor) and Fast DDS's threads.
+                nice = _thread_nice(proc.pid)
+                base = nice[proc.pid]
+                assert sorted(set(nice.values())) == [base, min(19, base + 10)], nice
+                assert sum(v != base for v in nice.values()) >= 1, nice
 
                 bad = probe.set_params([Parameter('window_s', value=-1.0)])
                 assert not bad[0].successful and 'window_s' in bad[0].reason

@@ -179,9 +179,7 @@ def test_node_publishes_one_index_vector_per_window_and_refuses_bad_parameters(f
                 # The analysis yields the CPU: its thread runs worker_nice (10) above the
                 # intake (the main thread, which spins the executor) and Fast DDS's threads.
                 nice = _thread_nice(proc.pid)
-                base = nice[proc.pid]
-                assert sorted(set(nice.values())) == [base, min(19, base + 10)], nice
-                assert sum(v != base for v in nice.values()) >= 1, nice
+                assert set(nice.values()) == {nice[proc.pid], min(19, nice[proc.pid] + 10)}, nice
 
                 bad = probe.set_params([Parameter('window_s', value=-1.0)])
                 assert not bad[0].successful and 'window_s' in bad[0].reason

@@ -20,7 +20,7 @@
     simulator fell behind the clock for good;
   * participants that drop a peer silent for 4 s (lease 4 s, announced every 1 s; the
     defaults 20 s and 3 s): until a crashed reader's lease runs out, every sample sent to
-    it re-opens its dead shared-memory port, a few milliseconds each, so a 24 kHz writer
+    it re-creates its dead shared-memory port (0.5-4 ms each), so a 24 kHz writer
     fell 20 s behind the clock, and a reader restarted in that time on the same port
     could stay deaf.
 

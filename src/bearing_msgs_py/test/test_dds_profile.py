@@ -68,7 +68,7 @@ def _seconds(element):
 
 
 def test_a_crashed_peer_is_dropped_within_seconds():
-    # Until a crashed reader's lease runs out, each sample sent to it re-opens its dead
+    # Until a crashed reader's lease runs out, each sample sent to it re-creates its dead
     # shared-memory port: a 24 kHz writer fell 20 s behind with Fast DDS's 20 s lease
     # (docs/dds_profile.md, "A reader that dies").
     disc = _tree().find('p:participant/p:rtps/p:builtin/p:discovery_config', NS)

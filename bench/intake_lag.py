@@ -19,10 +19,10 @@ import argparse
 import json
 import os
 from pathlib import Path
-import re
 import struct
 import subprocess
 import sys
+import tempfile
 import time
 
 HERE = Path(__file__).resolve().parent
@@ -30,7 +30,8 @@ sys.path.insert(0, str(HERE))
 for _pkg in ('bearing_msgs_py', 'bearing_sim', 'bearing_features'):
     sys.path.insert(0, str(HERE.parent / 'src' / _pkg))
 
-SIM_LAG = re.compile(r'lag ([-\d.]+) ms')
+from pipeline import SIM_STATS  # noqa: E402
+
 EVERY = 240
 
 
@@ -83,9 +84,10 @@ def one_run(a, extra_env, feat_args, tmp):
         load1 = os.getloadavg()[0]
     d = json.loads(tmp.read_text())
     lags = np.array(d['lags']).reshape(-1, 2)
-    sim_lags = SIM_LAG.findall(sim.output())
+    sim_lags = [float(m[5]) for m in SIM_STATS.findall(sim.output())]
     t0 = lags[0, 0] if lags.size else 0.0
-    res = {'load': [load0, load1], 'sim_lag_ms_at_end': float(sim_lags[-2]) if len(sim_lags) > 1
+    # the last line is the simulator's final one, after the stop: the one before is the run's
+    res = {'load': [load0, load1], 'sim_lag_ms_at_end': sim_lags[-2] if len(sim_lags) > 1
            else None, 'samples_timed': int(len(lags)), 'analyses': []}
     if lags.size:
         res.update(lag_ms_median=float(np.median(lags[:, 1])),
@@ -114,7 +116,6 @@ def main(argv=None):
     extra = {k: v for k, v in pairs.items() if k.isupper()}
     feat = [x for k, v in pairs.items() if k.startswith('features.')
             for x in ('-p', f'{k.split(".", 1)[1]}:={v}')]
-    import tempfile
     runs = []
     with tempfile.TemporaryDirectory(prefix='intake_lag_') as tmp:
         for i in range(a.runs):

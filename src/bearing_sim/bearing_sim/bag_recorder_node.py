@@ -35,7 +35,8 @@ from bearing_msgs_py.qos import qos_for
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
-# After a stop request the recorder keeps taking messages until none came for this long.
+# After a stop request the recorder keeps taking messages until a spin took none and none
+# came for this long (a recorder starved of CPU for a moment still takes what is queued).
 _QUIET_S = 0.3
 DEFAULT_TOPICS = (topics.ACCEL, topics.ACCEL_BLOCK, topics.SPEED, topics.INDICES, topics.HEALTH,
                   topics.ALARMS, topics.DIAGNOSTICS)
@@ -60,6 +61,7 @@ class BagRecorder(Node):
         self._end = time.monotonic() + args.duration if args.duration > 0 else None
         self._queue = queue.SimpleQueue()
         self._last_rx = -float('inf')
+        self._taken = 0                 # messages taken since the last draining() call
         self.counts = {}
         for topic in args.topics:
             msgtype = bagio.topic_type(topic)
@@ -92,11 +94,13 @@ class BagRecorder(Node):
 
     def _take(self, name, msgtype, raw):
         self._last_rx = time.monotonic()
+        self._taken += 1
         self._queue.put((name, msgtype, self.get_clock().now().nanoseconds, raw))
 
     def draining(self):
         """Return True while messages still arrive: on Ctrl-C the ones in flight are recorded."""
-        return time.monotonic() - self._last_rx < _QUIET_S
+        taken, self._taken = self._taken, 0
+        return taken > 0 or time.monotonic() - self._last_rx < _QUIET_S
 
     def finished(self):
         """Return True once ``--duration`` has passed (ends the spin loop)."""
@@ -118,7 +122,9 @@ class BagRecorder(Node):
 def main(argv=None):
     argv = sys.argv if argv is None else argv
     args = parse_args(remove_ros_args(argv)[1:])
-    return run_node(lambda: BagRecorder(args), argv, prog='bag_recorder')
+    # The EventsExecutor takes a 6 kHz per-sample stream for a tenth of a core; the
+    # SingleThreadedExecutor needed more than one core and fell behind.
+    return run_node(lambda: BagRecorder(args), argv, executor='events', prog='bag_recorder')
 
 
 if __name__ == '__main__':

@@ -9,8 +9,6 @@ Robustness, bad parameters and files.
 * the bearing catalog and model readers name the file and the problem.
 """
 
-import time
-
 from bearing_msgs_py import rosenv
 import pytest
 
@@ -77,21 +75,15 @@ def test_bad_start_is_one_clear_error_line_and_a_nonzero_exit(pkg, exe, args, wo
     assert len([ln for ln in lines if not ln.startswith('[INFO]')]) <= 2, out
 
 
-def _set(monitor, node, name, value):
+def _set(monitor, clients, node, name, value):
     from rclpy.parameter import Parameter
     from rclpy.parameter_client import AsyncParameterClient
-    client = AsyncParameterClient(monitor.node, node)
-    assert client.wait_for_services(timeout_sec=60), f'no parameter services of {node}'
-    fut = client.set_parameters([Parameter(name, value=value)])
-    deadline = time.monotonic() + 30
-    while not fut.done() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    result = fut.result().results[0]
-    fut = client.get_parameters([name])
-    deadline = time.monotonic() + 30
-    while not fut.done() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    pv = fut.result().values[0]
+    if node not in clients:
+        clients[node] = AsyncParameterClient(monitor.node, node)
+        assert clients[node].wait_for_services(timeout_sec=60), f'no parameter services of {node}'
+    client = clients[node]
+    result = monitor.call(lambda: client.set_parameters([Parameter(name, value=value)])).results[0]
+    pv = monitor.call(lambda: client.get_parameters([name])).values[0]
     now = {1: pv.bool_value, 2: pv.integer_value,
            3: pv.double_value, 4: pv.string_value}.get(pv.type)
     return result.successful, result.reason, now
@@ -119,15 +111,15 @@ def test_refused_runtime_changes_leave_the_nodes_running_with_their_old_values(t
         p.start('features')
         p.start('health', {'state_dir': str(tmp_path)})
         p.start('simulator', {'sample_rate_hz': 6000.0})
-        got = []
+        got, clients = [], {}
         for node, name, bad, old in REFUSED:
-            ok, reason, now = _set(p.monitor, node, name, bad)
+            ok, reason, now = _set(p.monitor, clients, node, name, bad)
             got.append((node, name, ok, now))
             assert not ok and reason, (node, name, reason)
             assert now == old, (node, name, now)
         assert all(proc.alive() for proc in p.nodes.values()), p.logs()
         # and a valid change is still taken
-        ok, _, now = _set(p.monitor, '/features', 'window_s', 5.0)
+        ok, _, now = _set(p.monitor, clients, '/features', 'window_s', 5.0)
         assert ok and now == 5.0
 
 

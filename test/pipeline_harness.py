@@ -93,24 +93,13 @@ class Monitor:
         with self._lock:
             return bool(predicate(self.seen))
 
-    def call(self, send, timeout=60.0, resend_after=10.0):
-        """
-        Return the answer to the service request ``send()`` makes, sending it again if none came.
-
-        A reply is lost when the server has not yet matched this client's reply reader:
-        rmw_fastrtps waits 100 ms for it, then drops the reply (ros2/rmw_fastrtps#467), which
-        a loaded machine makes likely even after ``wait_for_services`` succeeded.
-        """
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            fut = send()
-            resend = min(deadline, time.monotonic() + resend_after)
-            while not fut.done() and time.monotonic() < resend:
+    def call(self, send, timeout=60.0):
+        """Return the reply to the service request ``send()`` makes (:func:`rosenv.answer`)."""
+        def wait(fut, seconds):
+            end = time.monotonic() + seconds
+            while not fut.done() and time.monotonic() < end:
                 time.sleep(0.05)
-            if fut.done():
-                return fut.result()
-            fut.cancel()
-        raise AssertionError(f'no answer to the service request in {timeout} s')
+        return rosenv.answer(send, wait, timeout)
 
     def close(self):
         self._stop.set()

@@ -64,15 +64,13 @@ def _parameters(client_node, target):
     client = AsyncParameterClient(client_node, target)
     assert client.wait_for_services(timeout_sec=60), f'no parameter services of {target}'
 
-    def wait(fut):
-        deadline = time.monotonic() + 30
-        while not fut.done() and time.monotonic() < deadline:
+    def wait(fut, seconds):
+        end = time.monotonic() + seconds
+        while not fut.done() and time.monotonic() < end:
             time.sleep(0.05)
-        assert fut.done(), f'{target}: no answer'
-        return fut.result()
 
-    names = sorted(wait(client.list_parameters([], 0)).result.names)
-    values = wait(client.get_parameters(names)).values
+    names = sorted(rosenv.answer(lambda: client.list_parameters([], 0), wait).result.names)
+    values = rosenv.answer(lambda: client.get_parameters(names), wait).values
     return {n: parameter_value_to_python(v) for n, v in zip(names, values)}
 
 

@@ -26,7 +26,7 @@ rclpy = pytest.importorskip('rclpy')
 
 from bearing_msgs_py import qos, topics  # noqa: E402, I100
 from bearing_msgs_py.convert import msg_to_indices  # noqa: E402
-from bearing_msgs_py.rosenv import DomainLease, isolated_env, NodeProcess  # noqa: E402
+from bearing_msgs_py.rosenv import answer, DomainLease, isolated_env, NodeProcess  # noqa: E402
 from bearing_msgs_py.schema import CORE_INDEX_NAMES, INDEX_NAMES, WindowStatus  # noqa: E402
 from geometry_msgs.msg import Vector3Stamped  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
@@ -87,12 +87,12 @@ class _Probe:
         from rclpy.parameter_client import AsyncParameterClient
         client = AsyncParameterClient(self.node, 'features')
         assert client.wait_for_services(timeout_sec=15.0)
-        fut = client.set_parameters(params)
-        end = time.monotonic() + 15
-        while not fut.done() and time.monotonic() < end:
-            self.exe.spin_once(timeout_sec=0.01)
-        assert fut.done()
-        return fut.result().results
+
+        def wait(fut, seconds):
+            end = time.monotonic() + seconds
+            while not fut.done() and time.monotonic() < end:
+                self.exe.spin_once(timeout_sec=0.01)
+        return answer(lambda: client.set_parameters(params), wait, timeout=30.0).results
 
     def close(self):
         self.exe.shutdown()

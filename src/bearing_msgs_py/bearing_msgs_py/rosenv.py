@@ -177,6 +177,40 @@ class NodeProcess:
         self.stop()
 
 
+def answer(send, wait, timeout=60.0, resend_after=10.0):
+    """
+    Return the reply to a service request, sending the request again while none came.
+
+    rmw_fastrtps drops a reply when the server has not matched the client's reply reader
+    within 100 ms (ros2/rmw_fastrtps#467), which a loaded machine makes likely even after
+    ``wait_for_service`` succeeded; a request sent again then gets its reply.
+
+    Parameters
+    ----------
+    send : callable
+        ``send()`` sends the request and returns its rclpy ``Future``.
+    wait : callable
+        ``wait(future, seconds)`` spins (or sleeps, when another thread spins) until the
+        future is done or the time is up.
+    timeout, resend_after : float
+        Seconds in all, and seconds without a reply before the request is sent again.
+
+    Raises
+    ------
+    TimeoutError
+        No reply within ``timeout``.
+
+    """
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        fut = send()
+        wait(fut, max(0.0, min(resend_after, deadline - time.monotonic())))
+        if fut.done():
+            return fut.result()
+        fut.cancel()
+    raise TimeoutError(f'no reply to the service request in {timeout} s')
+
+
 def remove_orphan_shm(shm_dir='/dev/shm'):
     """
     Remove Fast DDS shared-memory files that no living process has open or mapped.

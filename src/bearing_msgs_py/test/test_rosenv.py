@@ -76,3 +76,33 @@ def test_orphan_shm_cleanup_keeps_files_in_use(tmp_path):
         removed = rosenv.remove_orphan_shm(str(tmp_path))
     assert removed == ['fastrtps_port9999']
     assert busy.exists() and not orphan.exists()
+
+
+def _requests(reply_on):
+    """Return a ``send`` whose n-th request (1-based) alone gets a reply, and its futures."""
+    from rclpy.task import Future
+    sent = []
+
+    def send():
+        fut = Future()
+        sent.append(fut)
+        if len(sent) == reply_on:
+            fut.set_result(f'reply {len(sent)}')
+        return fut
+    return send, sent
+
+
+def test_a_request_whose_reply_was_lost_is_sent_again():
+    send, sent = _requests(reply_on=3)
+    waits = []
+    assert rosenv.answer(send, lambda fut, s: waits.append(s), resend_after=2.0) == 'reply 3'
+    assert len(sent) == 3 and sent[0].cancelled() and sent[1].cancelled()
+    assert waits == [2.0] * 3
+
+
+def test_no_reply_at_all_is_a_timeout_error():
+    import time
+    send, sent = _requests(reply_on=0)
+    with pytest.raises(TimeoutError, match='no reply'):
+        rosenv.answer(send, lambda fut, s: time.sleep(s), timeout=0.3, resend_after=0.1)
+    assert 2 <= len(sent) <= 4 and all(f.cancelled() for f in sent)

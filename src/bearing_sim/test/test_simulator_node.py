@@ -27,7 +27,7 @@ import pytest
 rclpy = pytest.importorskip('rclpy')
 
 from bearing_msgs_py import qos, topics  # noqa: E402, I100
-from bearing_msgs_py.rosenv import DomainLease, isolated_env, NodeProcess  # noqa: E402
+from bearing_msgs_py.rosenv import answer, DomainLease, isolated_env, NodeProcess  # noqa: E402
 from geometry_msgs.msg import Vector3Stamped  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 from std_msgs.msg import Float64  # noqa: E402
@@ -86,13 +86,13 @@ class _Probe:
         from rclpy.parameter_client import AsyncParameterClient
         client = AsyncParameterClient(self.node, 'simulator')
         assert client.wait_for_services(timeout_sec=10.0)
-        fut = client.set_parameters(params)
-        end = time.monotonic() + 10
-        while not fut.done() and time.monotonic() < end:
-            self._drain()
-            self.exe.spin_once(timeout_sec=0.002)
-        assert fut.done()
-        return fut.result().results
+
+        def wait(fut, seconds):
+            end = time.monotonic() + seconds
+            while not fut.done() and time.monotonic() < end:
+                self._drain()
+                self.exe.spin_once(timeout_sec=0.002)
+        return answer(lambda: client.set_parameters(params), wait, timeout=30.0).results
 
     def close(self):
         self.exe.shutdown()
@@ -277,13 +277,13 @@ class _StreamProbe:
         try:
             client = AsyncParameterClient(node, target)
             assert client.wait_for_services(timeout_sec=10.0)
-            fut = client.set_parameters(params)
-            end = time.monotonic() + 10
-            while not fut.done() and time.monotonic() < end:
-                exe.spin_once(timeout_sec=0.01)
-                self.spin_for(0.0)
-            assert fut.done()
-            return fut.result().results
+
+            def wait(fut, seconds):
+                end = time.monotonic() + seconds
+                while not fut.done() and time.monotonic() < end:
+                    exe.spin_once(timeout_sec=0.01)
+                    self.spin_for(0.0)
+            return answer(lambda: client.set_parameters(params), wait, timeout=30.0).results
         finally:
             exe.shutdown()
             node.destroy_node()

@@ -122,8 +122,9 @@ class BagRecorder(Node):
 def main(argv=None):
     argv = sys.argv if argv is None else argv
     args = parse_args(remove_ros_args(argv)[1:])
-    # The EventsExecutor takes a 6 kHz per-sample stream for a tenth of a core; the
-    # SingleThreadedExecutor needed more than one core and fell behind.
+    # With the EventsExecutor a 6 kHz per-sample stream costs 50-90 us a sample, writing
+    # included; the SingleThreadedExecutor fell behind and then took 2 ms a sample
+    # (bench/recorder_cost.py).
     return run_node(lambda: BagRecorder(args), argv, executor='events', prog='bag_recorder')
 
 

@@ -29,12 +29,9 @@ for _pkg in ('bearing_msgs_py', 'bearing_sim'):
 
 from common import cpu_seconds, machine, ratio, stats, write_json  # noqa: E402
 
-# The recorder as ``bag_recorder`` runs it, with the executor named on the command line.
-RECORDER = ('import sys; from bearing_msgs_py.node_shell import run_node; '
-            'from bearing_sim.bag_recorder_node import BagRecorder, parse_args; '
-            'args = parse_args(sys.argv[2:]); '
-            'sys.exit(run_node(lambda: BagRecorder(args), sys.argv[:1] + sys.argv[2:], '
-            'executor=sys.argv[1], prog="bag_recorder"))')
+# ``bag_recorder`` with the executor named first on the command line.
+RECORDER = ('import sys; from bearing_sim.bag_recorder_node import main; '
+            'sys.exit(main(sys.argv[:1] + sys.argv[2:], executor=sys.argv[1]))')
 # The recorder's start (imports, rclpy) is over by then and not counted.
 _START_S = 5.0
 

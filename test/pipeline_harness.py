@@ -93,14 +93,6 @@ class Monitor:
         with self._lock:
             return bool(predicate(self.seen))
 
-    def call(self, send, timeout=60.0):
-        """Return the reply to the service request ``send()`` makes (:func:`rosenv.answer`)."""
-        def wait(fut, seconds):
-            end = time.monotonic() + seconds
-            while not fut.done() and time.monotonic() < end:
-                time.sleep(0.05)
-        return rosenv.answer(send, wait, timeout)
-
     def close(self):
         self._stop.set()
         self._thread.join(timeout=5)

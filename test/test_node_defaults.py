@@ -11,7 +11,6 @@ import importlib
 import os
 from pathlib import Path
 import threading
-import time
 
 from bearing_msgs_py import rosenv
 import pytest
@@ -64,13 +63,8 @@ def _parameters(client_node, target):
     client = AsyncParameterClient(client_node, target)
     assert client.wait_for_services(timeout_sec=60), f'no parameter services of {target}'
 
-    def wait(fut, seconds):
-        end = time.monotonic() + seconds
-        while not fut.done() and time.monotonic() < end:
-            time.sleep(0.05)
-
-    names = sorted(rosenv.answer(lambda: client.list_parameters([], 0), wait).result.names)
-    values = rosenv.answer(lambda: client.get_parameters(names), wait).values
+    names = sorted(rosenv.answer(lambda: client.list_parameters([], 0)).result.names)
+    values = rosenv.answer(lambda: client.get_parameters(names)).values
     return {n: parameter_value_to_python(v) for n, v in zip(names, values)}
 
 

@@ -82,8 +82,9 @@ def _set(monitor, clients, node, name, value):
         clients[node] = AsyncParameterClient(monitor.node, node)
         assert clients[node].wait_for_services(timeout_sec=60), f'no parameter services of {node}'
     client = clients[node]
-    result = monitor.call(lambda: client.set_parameters([Parameter(name, value=value)])).results[0]
-    pv = monitor.call(lambda: client.get_parameters([name])).values[0]
+    param = Parameter(name, value=value)
+    result = rosenv.answer(lambda: client.set_parameters([param])).results[0]
+    pv = rosenv.answer(lambda: client.get_parameters([name])).values[0]
     now = {1: pv.bool_value, 2: pv.integer_value,
            3: pv.double_value, 4: pv.string_value}.get(pv.type)
     return result.successful, result.reason, now

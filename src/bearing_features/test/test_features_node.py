@@ -87,12 +87,8 @@ class _Probe:
         from rclpy.parameter_client import AsyncParameterClient
         client = AsyncParameterClient(self.node, 'features')
         assert client.wait_for_services(timeout_sec=15.0)
-
-        def wait(fut, seconds):
-            end = time.monotonic() + seconds
-            while not fut.done() and time.monotonic() < end:
-                self.exe.spin_once(timeout_sec=0.01)
-        return answer(lambda: client.set_parameters(params), wait, timeout=30.0).results
+        return answer(lambda: client.set_parameters(params),
+                      lambda: self.exe.spin_once(timeout_sec=0.01), timeout=30.0).results
 
     def close(self):
         self.exe.shutdown()

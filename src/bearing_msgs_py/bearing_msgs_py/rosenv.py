@@ -177,7 +177,7 @@ class NodeProcess:
         self.stop()
 
 
-def answer(send, wait, timeout=60.0, resend_after=10.0):
+def answer(send, spin=None, timeout=60.0, resend_after=10.0):
     """
     Return the reply to a service request, sending the request again while none came.
 
@@ -189,9 +189,8 @@ def answer(send, wait, timeout=60.0, resend_after=10.0):
     ----------
     send : callable
         ``send()`` sends the request and returns its rclpy ``Future``.
-    wait : callable
-        ``wait(future, seconds)`` spins (or sleeps, when another thread spins) until the
-        future is done or the time is up.
+    spin : callable, optional
+        ``spin()`` spins the client's executor once; None when another thread spins it.
     timeout, resend_after : float
         Seconds in all, and seconds without a reply before the request is sent again.
 
@@ -204,7 +203,12 @@ def answer(send, wait, timeout=60.0, resend_after=10.0):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         fut = send()
-        wait(fut, max(0.0, min(resend_after, deadline - time.monotonic())))
+        resend = min(deadline, time.monotonic() + resend_after)
+        while not fut.done() and time.monotonic() < resend:
+            if spin is None:
+                time.sleep(0.05)
+            else:
+                spin()
         if fut.done():
             return fut.result()
         fut.cancel()

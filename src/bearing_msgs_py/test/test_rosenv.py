@@ -94,15 +94,14 @@ def _requests(reply_on):
 
 def test_a_request_whose_reply_was_lost_is_sent_again():
     send, sent = _requests(reply_on=3)
-    waits = []
-    assert rosenv.answer(send, lambda fut, s: waits.append(s), resend_after=2.0) == 'reply 3'
+    spins = []
+    assert rosenv.answer(send, lambda: spins.append(1), resend_after=0.05) == 'reply 3'
     assert len(sent) == 3 and sent[0].cancelled() and sent[1].cancelled()
-    assert waits == [2.0] * 3
+    assert spins                      # the caller's executor was spun while it waited
 
 
 def test_no_reply_at_all_is_a_timeout_error():
-    import time
     send, sent = _requests(reply_on=0)
     with pytest.raises(TimeoutError, match='no reply'):
-        rosenv.answer(send, lambda fut, s: time.sleep(s), timeout=0.3, resend_after=0.1)
+        rosenv.answer(send, timeout=0.3, resend_after=0.1)
     assert 2 <= len(sent) <= 4 and all(f.cancelled() for f in sent)

@@ -119,13 +119,13 @@ class BagRecorder(Node):
             self.get_logger().error(f'writing the bag failed: {self.error}')
 
 
-def main(argv=None):
+def main(argv=None, executor='events'):
     argv = sys.argv if argv is None else argv
     args = parse_args(remove_ros_args(argv)[1:])
     # With the EventsExecutor a 6 kHz per-sample stream costs 50-90 us a sample, writing
     # included; the SingleThreadedExecutor fell behind and then took 2 ms a sample
     # (bench/recorder_cost.py).
-    return run_node(lambda: BagRecorder(args), argv, executor='events', prog='bag_recorder')
+    return run_node(lambda: BagRecorder(args), argv, executor=executor, prog='bag_recorder')
 
 
 if __name__ == '__main__':

@@ -87,12 +87,10 @@ class _Probe:
         client = AsyncParameterClient(self.node, 'simulator')
         assert client.wait_for_services(timeout_sec=10.0)
 
-        def wait(fut, seconds):
-            end = time.monotonic() + seconds
-            while not fut.done() and time.monotonic() < end:
-                self._drain()
-                self.exe.spin_once(timeout_sec=0.002)
-        return answer(lambda: client.set_parameters(params), wait, timeout=30.0).results
+        def spin():
+            self._drain()
+            self.exe.spin_once(timeout_sec=0.002)
+        return answer(lambda: client.set_parameters(params), spin, timeout=30.0).results
 
     def close(self):
         self.exe.shutdown()
@@ -278,12 +276,10 @@ class _StreamProbe:
             client = AsyncParameterClient(node, target)
             assert client.wait_for_services(timeout_sec=10.0)
 
-            def wait(fut, seconds):
-                end = time.monotonic() + seconds
-                while not fut.done() and time.monotonic() < end:
-                    exe.spin_once(timeout_sec=0.01)
-                    self.spin_for(0.0)
-            return answer(lambda: client.set_parameters(params), wait, timeout=30.0).results
+            def spin():
+                exe.spin_once(timeout_sec=0.01)
+                self.spin_for(0.0)
+            return answer(lambda: client.set_parameters(params), spin, timeout=30.0).results
         finally:
             exe.shutdown()
             node.destroy_node()

@@ -59,6 +59,8 @@ from bearing_msgs_py.health import Level
 
 ISO_ZONE_D = 4
 ZONE_D_REASON = 'ISO 20816-3 zone D'
+UNSEEN_SPEED_REASON = 'speed not learned'
+SETTLED_REASON = 'signature settled below its baseline'
 LINE_TEXT = {'bpfo': ('outer race', 'BPFO'), 'bpfi': ('inner race', 'BPFI'),
              'bsf2': ('rolling element', '2xBSF'), 'bsf': ('rolling element', 'BSF')}
 
@@ -269,7 +271,7 @@ def decide(status, indices, config=VerdictConfig(), sensor_problem=None, energy_
                 'seconds_missing': status.seconds_missing}
         if status.new_bin:
             return VerdictResult(Verdict.BASELINE_SHIFT, Level.OK,
-                                 ('speed not learned', 'learning its own baseline'),
+                                 (UNSEEN_SPEED_REASON, 'learning its own baseline'),
                                  **miss, **common)
         return VerdictResult(Verdict.LEARNING, Level.OK, (), **miss, **common)
     model = status.model
@@ -292,7 +294,7 @@ def decide(status, indices, config=VerdictConfig(), sensor_problem=None, energy_
             and any(z[k] <= -config.shift_z for k in energy)
             and all(v < config.shift_z for v in z.values())):
         level = Level.WARN if d2 >= damage_limit else Level.OK
-        reasons = ('signature settled below its baseline',) + _moves(z, config.shift_z)
+        reasons = (SETTLED_REASON,) + _moves(z, config.shift_z)
         return VerdictResult(Verdict.BASELINE_SHIFT, level, reasons, **base)
     where = lines
     if not where and config.locate_on_novelty and d2 >= thr:
@@ -338,7 +340,7 @@ def describe(r):
         head += f' ({r.level.name})'
     parts = []
     if r.verdict is Verdict.LEARNING or (r.verdict is Verdict.BASELINE_SHIFT
-                                         and 'speed not learned' in r.reasons):
+                                         and UNSEEN_SPEED_REASON in r.reasons):
         where = f' at {r.speed_bin_rpm:.0f} rpm' if r.speed_bin_rpm else ''
         todo = f'{r.windows_missing} windows' if r.windows_missing else ''
         if r.seconds_missing > 0:

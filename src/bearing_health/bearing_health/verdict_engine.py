@@ -23,9 +23,14 @@ The stateful verdict of one bearing: baseline learning, decision, hysteresis, co
 Hysteresis: the bearing severity (normal 0, warning 1, damage 2) rises only when the
 last ``raise_windows`` raw verdicts are all at least the new level, and falls only when
 the last ``clear_windows`` raw verdicts are all below the current level (to the highest
-of them). A return to Normal after a Warning is counted. Verdicts that are not about the
-bearing (learning, sensor_fault, baseline_shift) are passed on at once and leave the
-bearing history as it was; baseline_shift counts as normal in it.
+of them). A return to Normal after a Warning is counted. A settled signature
+(baseline_shift) counts as normal in that history: while a Warning or Damage is shown,
+a settled window shows the held level and its own words, so the level does not drop for
+one window and come back with the next. At Normal, the settled-signature notice is held
+the same way: shown once ``raise_windows`` windows in a row have settled, kept until
+``clear_windows`` windows in a row have not. Verdicts that are not about the bearing
+(learning, sensor_fault, an unseen speed learning its own baseline) leave the history as
+it was; an unseen speed shows a held Warning or Damage rather than dropping it.
 
 The location is held the same way: once ``raise_windows`` windows in a row have named
 the same location, a Warning or Damage window that names none keeps showing it (and
@@ -33,8 +38,8 @@ says when its line was last seen) until ``clear_windows`` windows in a row have 
 none, another location is named, or the level returns to Normal. A defect's line dips
 under the naming conditions now and then (the demodulation band moves between windows);
 an operator should not see the diagnosis come and go with it. With the defaults, one
-window's chance line is never held. A baseline_shift window names no location and ends
-the hold.
+window's chance line is never held. A settled window names no location and ends the
+hold.
 """
 
 from __future__ import annotations
@@ -45,7 +50,8 @@ from bearing_msgs_py.health import Level
 from bearing_msgs_py.schema import WindowStatus
 
 from .condition_baseline import BaselineConfig, ConditionBaseline
-from .verdict import decide, LEVEL_OF, SEVERITY, Verdict, VerdictConfig, VerdictResult
+from .verdict import (decide, LEVEL_OF, SETTLED_REASON, SEVERITY, UNSEEN_SPEED_REASON, Verdict,
+                      VerdictConfig, VerdictResult)
 
 _BY_SEVERITY = {v: k for k, v in SEVERITY.items()}
 
@@ -82,6 +88,8 @@ class VerdictEngine:
         self.baseline = baseline if baseline is not None else ConditionBaseline(config.baseline)
         self.severity = 0                 # reported bearing severity
         self.history = ()                 # last raw severities, newest last
+        self.settled = ()                 # whether those windows were settled signatures
+        self.notice = False               # the settled-signature notice is shown
         self.warned = False               # a Warning or Damage was reported
         self.returns_to_normal = 0
         self.named = ()                   # last raw locations of bearing windows, newest last
@@ -110,29 +118,36 @@ class VerdictEngine:
             self.baseline = self.baseline.update(indices, t, window_s, speed_rpm)
         raw = decide(self.baseline.status(speed_rpm), indices, self.config.decision,
                      sensor_problem)
-        if raw.verdict in SEVERITY or raw.verdict is Verdict.BASELINE_SHIFT:
-            sev = SEVERITY.get(raw.verdict, 0)
-            n = max(self.config.raise_windows, self.config.clear_windows)
-            self.history = (self.history + (sev,))[-n:]
-            self._step()
-        if raw.verdict in SEVERITY:
-            shown = _BY_SEVERITY[self.severity]
-            if shown is raw.verdict:
-                out = raw
-            else:
-                # Held by the hysteresis: the level shown, the window's own words kept.
-                why = (f'held: this window {raw.verdict.value}',) + raw.reasons
-                # A window shown as Normal names no location, whatever its raw verdict.
-                where = None if shown is Verdict.NORMAL else raw.location
-                out = replace(raw, verdict=shown, level=LEVEL_OF[shown], reasons=why,
-                              location=where)
-            out = self._hold_location(out, raw.location)
-        else:
-            if raw.verdict is Verdict.BASELINE_SHIFT:
-                self._hold_location(raw, None)      # a settled signature names nothing
-            out = raw
+        bearing = raw.verdict in SEVERITY or raw.verdict is Verdict.BASELINE_SHIFT
+        out = self._filter(raw) if bearing else raw
         self.last = replace(out, returns_to_normal=self.returns_to_normal, raw=raw.verdict)
         return self.last
+
+    def _filter(self, raw):
+        """Return a bearing window as shown: the level, the notice and the location held."""
+        unseen = raw.verdict is Verdict.BASELINE_SHIFT and UNSEEN_SPEED_REASON in raw.reasons
+        if not unseen:      # a window of a speed still learning says nothing of the bearing
+            n = max(self.config.raise_windows, self.config.clear_windows)
+            self.history = (self.history + (SEVERITY.get(raw.verdict, 0),))[-n:]
+            self.settled = (self.settled + (raw.verdict is Verdict.BASELINE_SHIFT,))[-n:]
+            self._step()
+        shown = _BY_SEVERITY[self.severity]
+        if shown is Verdict.NORMAL and (self.notice or unseen):
+            shown = Verdict.BASELINE_SHIFT
+        if shown is raw.verdict:
+            out = raw
+        else:
+            # Held by the hysteresis: the verdict shown, the window's own words kept.
+            why = (f'held: this window {raw.verdict.value}',) + raw.reasons
+            if shown is Verdict.BASELINE_SHIFT:
+                why = (SETTLED_REASON,) + why
+            # Only a Warning or Damage names a location, whatever the raw verdict.
+            where = raw.location if shown in (Verdict.WARNING, Verdict.DAMAGE) else None
+            out = replace(raw, verdict=shown, level=LEVEL_OF[shown] or Level.OK,
+                          reasons=why, location=where)
+        if raw.verdict is Verdict.BASELINE_SHIFT:
+            self.held = None                # a settled signature shows no defect line
+        return self._hold_location(out, raw.location)
 
     def _step(self):
         h, cfg = self.history, self.config
@@ -145,6 +160,13 @@ class VerdictEngine:
             self.severity = max(down)
             if self.severity == 0 and self.warned:
                 self.returns_to_normal += 1
+        s = self.settled
+        if self.severity > 0:
+            self.notice = False
+        elif len(s) >= cfg.raise_windows and all(s[-cfg.raise_windows:]):
+            self.notice = True
+        elif len(s) >= cfg.clear_windows and not any(s[-cfg.clear_windows:]):
+            self.notice = False
 
     def _hold_location(self, out, named):
         """Keep showing the established location in a window that names none."""
@@ -183,11 +205,13 @@ class VerdictEngine:
         """Forget the baseline of a speed (all speeds when None) and start learning again."""
         self.baseline = self.baseline.relearn(speed_rpm)
         self.severity, self.history = 0, ()
+        self.settled, self.notice = (), False
         self.named, self.held = (), None
 
     def to_dict(self):
         return {'baseline': self.baseline.to_dict(), 'severity': self.severity,
-                'history': list(self.history), 'warned': self.warned,
+                'history': list(self.history), 'settled': list(self.settled),
+                'notice': self.notice, 'warned': self.warned,
                 'returns_to_normal': self.returns_to_normal, 'named': list(self.named),
                 'held': self.held}
 
@@ -197,6 +221,9 @@ class VerdictEngine:
         eng = cls(config or VerdictEngineConfig(baseline=base.config), baseline=base)
         eng.severity = int(d['severity'])
         eng.history = tuple(int(v) for v in d['history'])
+        # States written before the settled-signature notice was held have neither.
+        eng.settled = tuple(bool(v) for v in d.get('settled', ()))
+        eng.notice = bool(d.get('notice', False))
         eng.warned = bool(d['warned'])
         eng.returns_to_normal = int(d['returns_to_normal'])
         # States written before the location was held have neither (nothing held).

@@ -179,5 +179,57 @@ def test_a_settled_signature_ends_the_held_location():
     rng = np.random.default_rng(34)
     e = _line_engine(rng)
     _lines(e, rng, ['bpfi', 'bpfi'])
-    assert _feed(e, rng, [0.3])[0].verdict is Verdict.BASELINE_SHIFT
-    assert e.held is None and _lines(e, rng, [''], t0=2000.0)[0].location is None
+    r = _feed(e, rng, [0.3])[0]
+    assert r.raw is Verdict.BASELINE_SHIFT and r.verdict is Verdict.DAMAGE     # level held
+    assert r.location is None and e.held is None
+    assert _lines(e, rng, [''], t0=2000.0)[0].location is None
+
+
+def test_a_settled_window_does_not_drop_a_shown_warning():
+    # Raw verdicts alternating between a fault and a settled signature (seen on the
+    # vertical axis of a PRONOSTIA run) kept the level flapping WARN/OK window by window.
+    rng = np.random.default_rng(35)
+    e = _engine(rng, clear_windows=4)
+    out = _feed(e, rng, [3, 3, 0.3, 3, 0.3, 3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3])
+    assert [r.raw for r in out[:7]] == [Verdict.DAMAGE, Verdict.DAMAGE] + [
+        Verdict.BASELINE_SHIFT, Verdict.DAMAGE] * 2 + [Verdict.BASELINE_SHIFT]
+    assert [r.level for r in out[1:9]] == [Level.ERROR] * 8
+    assert describe(out[2]).startswith('damage: held: this window baseline_shift; '
+                                       'signature settled below its baseline')
+    # the fourth settled window in a row (clear_windows) leaves the level; the notice
+    # (settled windows in a row long before) is shown at once, the return counted
+    assert out[8].returns_to_normal == 0
+    assert out[9].verdict is Verdict.BASELINE_SHIFT and out[9].returns_to_normal == 1
+
+
+def test_the_settled_signature_notice_is_held_like_a_level():
+    rng = np.random.default_rng(36)
+    e = _engine(rng, raise_windows=2, clear_windows=3)
+    out = _feed(e, rng, [0.7, 1, 0.7, 0.7, 1, 0.7, 1, 1, 1, 1])
+    assert [r.raw for r in out] == [Verdict.BASELINE_SHIFT, Verdict.NORMAL] + [
+        Verdict.BASELINE_SHIFT] * 2 + [Verdict.NORMAL, Verdict.BASELINE_SHIFT] + [
+        Verdict.NORMAL] * 4
+    shown = [r.verdict for r in out]
+    # one settled window alone is not a notice; two in a row are; it is kept through
+    # normal windows until three in a row have not settled
+    assert shown == [Verdict.NORMAL] * 3 + [Verdict.BASELINE_SHIFT] * 5 + [Verdict.NORMAL] * 2
+    assert all(r.level is Level.OK for r in out)
+    assert describe(out[4]).startswith('baseline_shift (OK): signature settled below its '
+                                       'baseline; held: this window normal')
+    assert describe(out[0]).startswith('normal: held: this window baseline_shift')
+    back = VerdictEngine.from_dict(json.loads(json.dumps(e.to_dict())))
+    assert back.to_dict() == e.to_dict()
+    legacy = {k: v for k, v in e.to_dict().items() if k not in ('settled', 'notice')}
+    assert VerdictEngine.from_dict(legacy).notice is False
+
+
+def test_an_unseen_speed_keeps_a_shown_warning_and_is_not_a_recovery():
+    rng = np.random.default_rng(37)
+    e = _engine(rng, clear_windows=2)
+    _feed(e, rng, [3, 3])
+    out = [e.update(_w(rng), 2000.0 + 10 * i, 10.0, 1500.0) for i in range(4)]
+    assert [r.raw for r in out] == [Verdict.BASELINE_SHIFT] * 4
+    assert all(r.verdict is Verdict.DAMAGE and r.level is Level.ERROR for r in out)
+    assert describe(out[0]).startswith('damage: held: this window baseline_shift; '
+                                       'speed not learned')
+    assert e.history[-2:] == (2, 2) and out[-1].returns_to_normal == 0

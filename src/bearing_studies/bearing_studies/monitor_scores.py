@@ -40,6 +40,10 @@ Protocol (nothing is fitted to the scored records):
 * PRONOSTIA, horizontal axis, each kept 0.1 s burst of every run in the folder in time
   order through one engine with the defaults (baseline over the first 30 min). Reference
   alarm: RMS over 2 x its 30-min mean for 3 bursts in a row.
+* ``--cwru-sensor fan_end`` / ``--femto-axis vertical`` score the other accelerometer of
+  the same recordings the same way (the drive-end bearing's faults seen from the fan end;
+  the other axis of the PRONOSTIA bearing): channels no rule or constant was chosen on,
+  written to ``docs/generated/monitor_scores_other_sensors.md`` by default.
 """
 
 from __future__ import annotations
@@ -70,6 +74,9 @@ REFERENCE_RUN = 3                       # ... for this many bursts in a row
 EXPECT = {'inner': 'inner race', 'outer': 'outer race', 'ball': 'rolling element'}
 INDEX_CONFIG = IndexConfig(cd_workers=1)
 GENERATED = Path('docs') / 'generated' / 'monitor_scores.md'
+GENERATED_OTHER = Path('docs') / 'generated' / 'monitor_scores_other_sensors.md'
+CWRU_SENSORS = ('drive_end', 'fan_end')         # CwruRecord fields
+FEMTO_AXES = ('horizontal', 'vertical')         # PRONOSTIA channel names
 ZONES = {1: 'A', 2: 'B', 3: 'C', 4: 'D'}   # ISO 20816-3 zones by number
 
 
@@ -94,6 +101,7 @@ class CwruFeatures:
     healthy_rpm: float
     records: dict                # name -> RecordWindows
     skipped: tuple = ()          # (file name, why)
+    sensor: str = 'drive_end'
 
 
 @dataclass(frozen=True)
@@ -110,12 +118,13 @@ class RecordWindows:
 
 @dataclass(frozen=True)
 class FemtoFeatures:
-    """Index vectors of one PRONOSTIA run's bursts (horizontal axis)."""
+    """Index vectors of one PRONOSTIA run's bursts on one axis."""
 
     t: tuple                     # burst start, s from the first burst
     rows: tuple
     rpm: float
     burst_s: float
+    axis: str = 'horizontal'
 
 
 def record_name(path):
@@ -125,7 +134,7 @@ def record_name(path):
         stem.replace('_Drive_End_', '_')
 
 
-def read_cwru_folder(root, healthy=CWRU_HEALTHY):
+def read_cwru_folder(root, healthy=CWRU_HEALTHY, sensor='drive_end'):
     """
     Read every CWRU record in ``root`` at 12 kHz, the baseline record first.
 
@@ -134,14 +143,18 @@ def read_cwru_folder(root, healthy=CWRU_HEALTHY):
     base : CwruRecord
         The record the baseline is learned from (``healthy``).
     records : list of (str, CwruRecord, numpy.ndarray)
-        Table name, record and drive-end signal at 12 kHz of every other record, fault
-        records and other healthy records alike, by file name. A record without a speed
-        of its own takes the nominal speed of its load (``record.speed_nominal``).
+        Table name, record and signal of ``sensor`` (``drive_end`` or ``fan_end``) at
+        12 kHz of every other record, fault records and other healthy records alike, by
+        file name. A record without a speed of its own takes the nominal speed of its
+        load (``record.speed_nominal``).
     skipped : list of (str, str)
-        Files that are not drive-end records, with the reason.
+        Files that are not drive-end records or lack the sensor, with the reason.
 
     """
     from bearing_sim.real_data import cwru_files, load_cwru, resample_to
+
+    if sensor not in CWRU_SENSORS:
+        raise ValueError(f'sensor must be one of {CWRU_SENSORS}, got {sensor!r}')
 
     files = cwru_files(Path(root))
     by_stem = {p.stem: p for p in files}
@@ -154,8 +167,10 @@ def read_cwru_folder(root, healthy=CWRU_HEALTHY):
             continue
         try:
             rec = load_cwru(path, nominal_speed=True)
-            x = rec.drive_end if rec.fs == CWRU_FS else resample_to(rec.drive_end, rec.fs,
-                                                                    CWRU_FS)
+            x = getattr(rec, sensor)
+            if not x.size:
+                raise ValueError(f'no {sensor} signal in the file')
+            x = x if rec.fs == CWRU_FS else resample_to(x, rec.fs, CWRU_FS)
         except ValueError as e:
             skipped.append((path.name, str(e)))
             continue
@@ -163,11 +178,11 @@ def read_cwru_folder(root, healthy=CWRU_HEALTHY):
     return base, records, skipped
 
 
-def cwru_features(datasets, healthy=CWRU_HEALTHY):
-    """Compute the index vectors of the CWRU healthy and fault records."""
+def cwru_features(datasets, healthy=CWRU_HEALTHY, sensor='drive_end'):
+    """Compute the index vectors of the CWRU healthy and fault records on one sensor."""
     from bearing_sim.real_data import resample_to
-    base, recs, skipped = read_cwru_folder(Path(datasets), healthy)
-    x = resample_to(base.drive_end, base.fs, CWRU_FS)
+    base, recs, skipped = read_cwru_folder(Path(datasets), healthy, sensor)
+    x = resample_to(getattr(base, sensor), base.fs, CWRU_FS)
     n, step = int(CWRU_FS), int(CWRU_HEALTHY_STEP_S * CWRU_FS)
     starts = range(0, x.size - n + 1, step)
     rows = tuple(window_indices(x[s:s + n], CWRU_FS, base.speed_rpm, CWRU_BEARING)
@@ -178,20 +193,25 @@ def cwru_features(datasets, healthy=CWRU_HEALTHY):
             window_indices(y[j * n:(j + 1) * n], CWRU_FS, rec.speed_rpm, CWRU_BEARING)
             for j in range(y.size // n)), rec.position, rec.speed_nominal)
     return CwruFeatures(tuple(s / CWRU_FS for s in starts), rows, base.speed_rpm, records,
-                        tuple(skipped))
+                        tuple(skipped), sensor)
 
 
-def femto_features(datasets, runs=None):
-    """Compute the index vectors of each PRONOSTIA run's bursts (horizontal axis)."""
+def femto_features(datasets, runs=None, axis='horizontal'):
+    """Compute the index vectors of each PRONOSTIA run's bursts on one axis."""
     from bearing_sim.real_data import femto_path, femto_runs, load_femto
+    if axis not in FEMTO_AXES:
+        raise ValueError(f'axis must be one of {FEMTO_AXES}, got {axis!r}')
     out = {}
     for name in femto_runs(Path(datasets)) if runs is None else runs:
         run = load_femto(femto_path(name, Path(datasets)))
+        if axis not in run.channels:
+            raise ValueError(f'{name}: no {axis} channel (it has {", ".join(run.channels)})')
+        c = run.channels.index(axis)
         t = (run.snapshot_index - run.snapshot_index[0]) * run.snapshot_period_s
-        rows = tuple(window_indices(run.acc[k, :, 0], run.fs, run.speed_rpm, femto_orders())
+        rows = tuple(window_indices(run.acc[k, :, c], run.fs, run.speed_rpm, femto_orders())
                      for k in range(run.acc.shape[0]))
         out[name] = FemtoFeatures(tuple(map(float, t)), rows, float(run.speed_rpm),
-                                  run.acc.shape[1] / run.fs)
+                                  run.acc.shape[1] / run.fs, axis)
     return out
 
 
@@ -343,20 +363,21 @@ def _s(v):
     return '–' if v is None else f'{v:.0f} s'
 
 
-def markdown(cwru, pronostia):
-    """Return the generated tables (Markdown)."""
+def markdown(cwru, pronostia, cwru_sensor='drive_end', femto_axis='horizontal'):
+    """Return the generated tables (Markdown); the sensors name what was scored."""
+    sensor = '' if cwru_sensor == 'drive_end' else f', {cwru_sensor.replace("_", "-")} sensor'
     lines = ['# Scores of the two-sided verdict on real bearings', '',
              'Generated by `ros2 run bearing_studies score_monitor` '
              '(`bearing_studies/monitor_scores.py`); do not edit. Protocol and discussion: '
              '`docs/bearing_health.md`, "The two-sided verdict on real bearings".', '']
     if cwru is not None:
         h = cwru['healthy']
-        lines += ['## CWRU, healthy windows left out', '',
+        lines += [f'## CWRU, healthy windows left out{sensor}', '',
                   '| second | raw verdict | location | distance / limit | baseline windows |',
                   '|---|---|---|---|---|']
         lines += [f'| {r["second"]} | {r["raw"].value} | {r["location"] or "–"} | '
                   f'{r["ratio"]:.2f} | {r["n_independent"]} |' for r in h]
-        lines += ['', '## CWRU, fault records (scored after the debounce)', '',
+        lines += ['', f'## CWRU, fault records (scored after the debounce){sensor}', '',
                   '| record | fault | windows | not Normal | Damage | location right | '
                   'location wrong (named) |', '|---|---|---|---|---|---|---|']
         for name, r in cwru['records'].items():
@@ -371,7 +392,7 @@ def markdown(cwru, pronostia):
         lines.append('')
         if cwru['other_healthy']:
             lines += ['## CWRU, other healthy records (every window not Normal is a false '
-                      'alarm)', '', '| record | windows | not Normal | location named | '
+                      f'alarm){sensor}', '', '| record | windows | not Normal | location named | '
                       'last message |', '|---|---|---|---|---|']
             lines += [f'| {name} | {r["windows"]} | {_pct(r["not_normal"])} | '
                       f'{_pct(r["located"])} | `{r["last_message"]}` |'
@@ -382,7 +403,7 @@ def markdown(cwru, pronostia):
             lines += [f'* {name}: {why}' for name, why in cwru['skipped']]
             lines.append('')
     if pronostia is not None:
-        lines += ['## PRONOSTIA, horizontal axis, one engine per run', '',
+        lines += [f'## PRONOSTIA, {femto_axis} axis, one engine per run', '',
                   '| run | life | first Warning (share of life) | first Damage | reference | '
                   'lead: verdict / reference | RMS at first Warning (× baseline, z) | '
                   'bursts after it with RMS z ≥ 3 | kurtosis baseline / at Warning | '
@@ -427,13 +448,19 @@ def main(argv=None):
     p.add_argument('--datasets', type=Path, default=None,
                    help='folder holding cwru/ and femto/ (default: $BEARING_DATASETS or '
                         '../shared/datasets)')
-    p.add_argument('--out', type=Path, default=GENERATED,
-                   help=f'Markdown file to write (default: {GENERATED})')
+    p.add_argument('--out', type=Path, default=None,
+                   help=f'Markdown file to write (default: {GENERATED}, or {GENERATED_OTHER} '
+                        'when another sensor is scored)')
     p.add_argument('--only', choices=('cwru', 'pronostia'), default=None,
                    help='score one data set only')
     p.add_argument('--healthy', default=CWRU_HEALTHY,
                    help=f'CWRU record the baseline is learned from (default: {CWRU_HEALTHY}); '
                         'the other healthy records are judged against it')
+    p.add_argument('--cwru-sensor', choices=CWRU_SENSORS, default='drive_end',
+                   help='CWRU accelerometer scored (default: drive_end; fan_end sees the '
+                        'drive-end faults from the other end of the motor)')
+    p.add_argument('--femto-axis', choices=FEMTO_AXES, default='horizontal',
+                   help='PRONOSTIA accelerometer scored (default: horizontal)')
     a = p.parse_args(argv)
     root = a.datasets or default_datasets()
     if not root.is_dir():
@@ -446,17 +473,19 @@ def main(argv=None):
     try:
         if 'cwru' in want and have['cwru']:
             print('CWRU: computing features ...', flush=True)
-            cwru = score_cwru(cwru_features(root, a.healthy))
+            cwru = score_cwru(cwru_features(root, a.healthy, a.cwru_sensor))
         if 'pronostia' in want and have['pronostia']:
             print('PRONOSTIA: computing features ...', flush=True)
-            pron = score_pronostia(femto_features(root))
+            pron = score_pronostia(femto_features(root, axis=a.femto_axis))
     except (FileNotFoundError, ValueError) as e:
         p.error(str(e))
-    text = markdown(cwru, pron)
-    a.out.parent.mkdir(parents=True, exist_ok=True)
-    a.out.write_text(text, encoding='utf-8')
+    text = markdown(cwru, pron, a.cwru_sensor, a.femto_axis)
+    other = (a.cwru_sensor, a.femto_axis) != (CWRU_SENSORS[0], FEMTO_AXES[0])
+    out = a.out or (GENERATED_OTHER if other else GENERATED)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text, encoding='utf-8')
     print(text)
-    print(f'wrote {a.out}', file=sys.stderr)
+    print(f'wrote {out}', file=sys.stderr)
     return 0
 
 

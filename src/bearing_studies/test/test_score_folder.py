@@ -27,9 +27,11 @@ import pytest
 from scipy.io import savemat
 
 
-def _write(folder, name, record, fs, seconds, sigma, seed, rpm=1797.0):
+def _write(folder, name, record, fs, seconds, sigma, seed, rpm=1797.0, fan_end=True):
     x = np.random.default_rng(seed).normal(0.0, sigma, (int(fs * seconds), 1))
-    data = {f'X{record:03d}_DE_time': x, f'X{record:03d}_FE_time': x}
+    data = {f'X{record:03d}_DE_time': x}
+    if fan_end:
+        data[f'X{record:03d}_FE_time'] = x
     if rpm is not None:
         data[f'X{record:03d}RPM'] = np.array([[rpm]])
     savemat(folder / name, data)
@@ -80,6 +82,25 @@ def test_other_healthy_records_are_judged_as_healthy_and_faults_as_faults(folder
     assert '* OR007@12_0_144: 0 windows of 1 s; scoring starts at window 2' in text
 
 
+def test_the_other_sensor_is_scored_and_a_file_without_it_is_listed(folder, tmp_path):
+    _write(folder / 'cwru', '12k_Drive_End_IR007_2_107.mat', 107, 12000.0, 3.0, 0.3, 5,
+           fan_end=False)
+    try:
+        _, records, skipped = ms.read_cwru_folder(folder, sensor='fan_end')
+        names = [n for n, _, _ in records]
+        assert 'IR028_0_3001' in names and 'IR007_2_107' not in names
+        assert dict(skipped)['12k_Drive_End_IR007_2_107.mat'] == 'no fan_end signal in the file'
+        out = tmp_path / 'other.md'
+        assert ms.main(['--datasets', str(folder), '--only', 'cwru', '--cwru-sensor', 'fan_end',
+                        '--out', str(out)]) == 0
+        assert '## CWRU, fault records (scored after the debounce), fan-end sensor' in \
+            out.read_text()
+    finally:
+        (folder / 'cwru' / '12k_Drive_End_IR007_2_107.mat').unlink()
+    with pytest.raises(ValueError, match='sensor must be one of'):
+        ms.read_cwru_folder(folder, sensor='base')
+
+
 def test_score_monitor_refuses_a_folder_without_data_clearly(tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         ms.main(['--datasets', str(tmp_path), '--out', str(tmp_path / 'x.md')])
@@ -103,3 +124,16 @@ def test_a_run_shorter_than_its_learning_period_is_scored_as_learning_throughout
     assert (r['life_s'], r['first_warning_s'], r['n_independent']) == (110.0, None, None)
     assert r['last'] is ms.Verdict.LEARNING
     assert '| Bearing3_9 | 0.03 h | – |' in ms.markdown(None, {'Bearing3_9': r})
+    v = ms.femto_features(tmp_path, axis='vertical')['Bearing3_9']
+    assert v.axis == 'vertical' and len(v.rows) == 12
+    assert '## PRONOSTIA, vertical axis' in ms.markdown(None, {}, femto_axis='vertical')
+
+
+def test_a_run_without_the_asked_axis_is_refused_by_name(tmp_path):
+    femto = tmp_path / 'femto'
+    femto.mkdir()
+    np.savez(femto / 'Bearing1_9.npz', acc=np.ones((3, 2560, 1), np.float32),
+             clock_s=np.arange(3) * 10.0, snapshot_index=np.arange(1, 4), fs_hz=25600.0,
+             snapshot_period_s=10.0, channels=np.array(['horizontal']))
+    with pytest.raises(ValueError, match='Bearing1_9: no vertical channel'):
+        ms.femto_features(tmp_path, axis='vertical')

@@ -49,6 +49,7 @@ KEYS = {
     'launch': 'launch',
     'launch_ros': 'launch_ros',
     'std_msgs': 'std_msgs',
+    'std_srvs': 'std_srvs',
     'geometry_msgs': 'geometry_msgs',
     'diagnostic_msgs': 'diagnostic_msgs',
     'sensor_msgs': 'sensor_msgs',

@@ -22,7 +22,7 @@ DEPEND_TAGS = ('depend', 'build_depend', 'build_export_depend', 'buildtool_depen
 # packages here may name; rosdep resolves them to ros-jazzy-* packages.
 JAZZY_PACKAGES = {
     'rclpy', 'launch', 'launch_ros', 'launch_testing', 'launch_testing_ros',
-    'std_msgs', 'geometry_msgs', 'sensor_msgs', 'diagnostic_msgs', 'rosgraph_msgs',
+    'std_msgs', 'std_srvs', 'geometry_msgs', 'sensor_msgs', 'diagnostic_msgs', 'rosgraph_msgs',
     'rcl_interfaces', 'builtin_interfaces', 'lifecycle_msgs', 'ament_index_python',
     'ament_flake8', 'ament_pep257', 'ament_copyright', 'ament_xmllint', 'ament_mypy',
     'ament_lint_auto', 'ament_lint_common', 'rosbag2_py', 'ros2bag', 'ros2launch',

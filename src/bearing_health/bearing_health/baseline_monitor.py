@@ -28,6 +28,9 @@ One index vector in, one :class:`~bearing_msgs_py.health.HealthReport` out, as
    zone, the remaining life and the count of returns to Normal;
 4. the state of both (``to_dict``) in the bearing's state file after every window.
 
+:meth:`BaselineMonitor.relearn` forgets a learned baseline on an operator's word (a
+settled signature, a new speed met during an alarm, a replaced bearing).
+
 No rclpy: the node is a thin layer over this class.
 """
 
@@ -117,6 +120,7 @@ class BaselineMonitor:
         self.state_problem = None
         self.state_note = None
         self._t_fallback = 0.0
+        self._speed = None                # speed of the last window (None: no tachometer)
         self._saved = None                # (window time, level, learned bins) last written
         if config.state_dir:
             self._restore()
@@ -171,6 +175,7 @@ class BaselineMonitor:
             window_s = 1.0
         speed = _num(indices, 'speed_rpm')
         speed = speed if math.isfinite(speed) and speed > 0 else None
+        self._speed = speed
         sensor_problem = _sensor_problem(indices)
         result = self.verdict.update(indices, t, window_s, speed, sensor_problem)
         usable = result.verdict not in (Verdict.SENSOR_FAULT,)
@@ -178,6 +183,25 @@ class BaselineMonitor:
             self.last_rul = self.rul.step(t, indices)
         values = self._values(indices, result)
         return self._emit(result, values, t=t)
+
+    def relearn(self, all_speeds=False):
+        """
+        Forget the baseline of the last window's speed and learn it again; return what was done.
+
+        With ``all_speeds`` (a replaced bearing) every speed's baseline and the remaining
+        life's history are forgotten. The level, its hysteresis and a held location start
+        afresh either way; the state file is written at once.
+        """
+        speed = None if all_speeds else self._speed
+        bins = self.verdict.baseline.bins
+        had = bool(bins) if speed is None else self.verdict.baseline.find(speed) is not None
+        self.verdict.relearn(speed)
+        if all_speeds and self.prior is not None:
+            self.rul, self.last_rul = RulEstimator(self.prior), None
+        self._persist()
+        where = 'every speed' if speed is None else f'{speed:.0f} rpm'
+        done = f'forgot the baseline of {where}' if had else f'nothing learned yet at {where}'
+        return f'{done}; learning from the next window'
 
     def stale(self, silence_s):
         """Report STALE after ``silence_s`` seconds without index vectors."""

@@ -28,7 +28,9 @@ transient-local), STALE when nothing arrived for ``stale_after_s``, the status o
 ``bearing/alarms`` only when the level changes, and, as diagnostic_updater does, the
 latest status with its age on ``/diagnostics`` every ``diagnostic_updater.period``
 named ``'<fully qualified node name>: bearing health'`` (unique per node, for the
-standard aggregator and rqt_robot_monitor).
+standard aggregator and rqt_robot_monitor). In the default mode the services
+``~/relearn`` and ``~/relearn_all`` (``std_srvs/Trigger``) forget the baseline of the
+current speed, or of every speed and the remaining life's history, and learn again.
 
 ``ros2 run bearing_health health --bearings m1/de m1/nde --ros-args --params-file p.yaml``
 serves several bearings from one process (one node per namespace on one executor,
@@ -58,6 +60,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import Trigger
 
 # diagnostic_updater's task naming: '<fully qualified node name>: <task>'.
 DIAGNOSTIC_TASK = 'bearing health'
@@ -157,6 +160,10 @@ class HealthNode(Node):
             DiagnosticArray, topics.DIAGNOSTICS, qos.DIAGNOSTICS_QOS)
         self.sub = self.create_subscription(
             Float64MultiArray, topics.INDICES, self._on_indices, qos.INDICES_QOS)
+        self.srv_relearn = self.create_service(
+            Trigger, '~/relearn', lambda req, res: self._relearn(res, all_speeds=False))
+        self.srv_relearn_all = self.create_service(
+            Trigger, '~/relearn_all', lambda req, res: self._relearn(res, all_speeds=True))
         # Silence is measured on the steady clock: with use_sim_time a stopped /clock
         # must still end in STALE, and the jump from 0 to bag time must not cause one.
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -229,6 +236,17 @@ class HealthNode(Node):
                 self.get_logger().warning(text)
             else:
                 self.get_logger().info(text)
+
+    def _relearn(self, response, all_speeds):
+        if not isinstance(self.engine, BaselineMonitor):
+            response.success = False
+            response.message = (f'relearning is served in threshold_mode {BASELINE_MODE}; '
+                                f'this node runs {self.settings.mode}')
+            return response
+        response.success = True
+        response.message = self.engine.relearn(all_speeds)
+        self.get_logger().warning(f'{self.engine.config.bearing_id}: {response.message}')
+        return response
 
     def _publish_diagnostics(self):
         """Publish the latest status as diagnostic_updater does: unique name, its age."""

@@ -30,7 +30,9 @@ one window and come back with the next. At Normal, the settled-signature notice 
 the same way: shown once ``raise_windows`` windows in a row have settled, kept until
 ``clear_windows`` windows in a row have not. Verdicts that are not about the bearing
 (learning, sensor_fault, an unseen speed learning its own baseline) leave the history as
-it was; an unseen speed shows a held Warning or Damage rather than dropping it.
+it was; an unseen speed shows a held Warning or Damage rather than dropping it, and while
+one is shown a speed no bin has learned is not learned (the fault would be learned as
+health) until ``relearn``.
 
 The location is held the same way: once ``raise_windows`` windows in a row have named
 the same location, a Warning or Damage window that names none keeps showing it (and
@@ -114,10 +116,17 @@ class VerdictEngine:
 
         """
         sensor_problem = sensor_problem or status_problem(indices)
-        if not sensor_problem and not self._zone_d(indices):
+        # A bearing shown in Warning or Damage is not learned as a new speed's healthy
+        # signature: the new bin would take the fault for health and soon say Normal.
+        frozen = self.severity > 0 and not self.baseline.status(speed_rpm).learned
+        if not sensor_problem and not self._zone_d(indices) and not frozen:
             self.baseline = self.baseline.update(indices, t, window_s, speed_rpm)
         raw = decide(self.baseline.status(speed_rpm), indices, self.config.decision,
                      sensor_problem)
+        if frozen and raw.verdict is Verdict.BASELINE_SHIFT:
+            shown = _BY_SEVERITY[self.severity].value
+            raw = replace(raw, reasons=(UNSEEN_SPEED_REASON, f'not learned in {shown}',
+                                        'relearn to accept'))
         bearing = raw.verdict in SEVERITY or raw.verdict is Verdict.BASELINE_SHIFT
         out = self._filter(raw) if bearing else raw
         self.last = replace(out, returns_to_normal=self.returns_to_normal, raw=raw.verdict)

@@ -149,6 +149,30 @@ def test_an_unseen_speed_learns_its_own_baseline():
     assert 'learning its own baseline' in rep.message[:100], rep.message
 
 
+def test_relearn_forgets_the_current_speed_or_every_speed_and_writes_the_state(tmp_path):
+    rng = np.random.default_rng(9)
+    mon = _monitor(state_dir=str(tmp_path))
+    for t in range(1, 130):
+        mon.update(_window(rng, float(t)))
+    for t in range(130, 260):
+        mon.update(_window(rng, float(t), speed=1800.0))
+    assert mon.update(_window(rng, 261.0)).report.values['verdict'] == 'normal'
+    assert mon.relearn() == 'forgot the baseline of 1500 rpm; learning from the next window'
+    # written at once: a monitor started from the file learns 1500 rpm again, not 1800 rpm
+    back = _monitor(state_dir=str(tmp_path))
+    rep = back.update(_window(rng, 262.0)).report
+    assert rep.values['verdict'] == 'baseline_shift', rep.message
+    assert 'learning its own baseline' in rep.message
+    assert back.update(_window(rng, 263.0, speed=1800.0)).report.values['verdict'] == 'normal'
+    assert back.relearn(all_speeds=True) == ('forgot the baseline of every speed; learning '
+                                             'from the next window')
+    rep = back.update(_window(rng, 264.0, speed=1800.0)).report
+    assert rep.values['verdict'] == 'learning' and rep.values['rul'] == RUL_LEARNING
+    assert back.rul is not None and back.rul.to_dict() != mon.rul.to_dict()
+    assert _monitor().relearn() == ('nothing learned yet at every speed; learning from the '
+                                    'next window')
+
+
 def test_a_located_fault_leads_the_message_and_the_return_to_normal_is_counted():
     rng = np.random.default_rng(8)
     mon = _monitor()

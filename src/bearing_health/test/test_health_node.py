@@ -19,6 +19,7 @@ import os
 import sys
 import time
 
+import numpy as np
 import pytest
 
 rclpy = pytest.importorskip('rclpy')
@@ -291,3 +292,70 @@ def test_node_default_mode_loads_the_installed_remaining_life_prior(domain, tmp_
                                     timeout=30), node.output()
     finally:
         node.stop()
+
+
+def _relearn(probe, service):
+    from std_srvs.srv import Trigger
+    client = probe.node.create_client(Trigger, service)
+    assert client.wait_for_service(timeout_sec=20), service
+    return rosenv.answer(lambda: client.call_async(Trigger.Request()),
+                         lambda: probe.ex.spin_once(timeout_sec=0.05))
+
+
+def test_relearn_services_forget_the_baseline_in_the_default_mode(domain, tmp_path, monkeypatch):
+    monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    monkeypatch.setenv('ROS_DOMAIN_ID', str(domain))
+    probe = Probe(domain)
+    env = rosenv.isolated_env(domain, extra={'PYTHONPATH': os.pathsep.join(sys.path)})
+    node = rosenv.NodeProcess('bearing_health', 'health', env=env,
+                              module='bearing_health.health_node',
+                              args=['--ros-args', '-p', f'state_dir:={tmp_path}',
+                                    '-p', 'baseline_s:=0.0', '-p', 'baseline_min_windows:=4',
+                                    '-p', 'rul_prior_path:=none'])
+    rng = np.random.default_rng(3)
+
+    def window(t):
+        rms = 0.8 * np.exp(rng.normal(0, 0.03))
+        return indices_to_msg({'window_end_s': t, 'window_s': 1.0, 'speed_rpm': 1500.0,
+                               'status': 0.0, 'rms': rms, 'peak': 4 * rms,
+                               'kurtosis': 3.0 * np.exp(rng.normal(0, 0.03))})
+
+    def verdicts():
+        return [{kv.key: kv.value for kv in m.values}.get('verdict') for m in probe.health]
+
+    def send(t, want):
+        deadline = time.monotonic() + 15
+        n = len(probe.health)
+        while time.monotonic() < deadline:
+            probe.pub.publish(window(t))
+            if probe.spin_until(lambda: len(probe.health) > n and verdicts()[-1] != 'stale', 1):
+                return verdicts()[-1] == want
+        return False
+
+    try:
+        assert node.wait_for_output('mode baseline', timeout=30), node.output()
+        assert probe.spin_until(lambda: probe.pub.get_subscription_count() > 0, 20), node.output()
+        assert send(1.0, 'learning'), (verdicts(), node.output())
+        for t in range(2, 6):               # the baseline is learned from 4 windows
+            send(float(t), 'normal')
+        assert send(6.0, 'normal'), (verdicts(), node.output())
+        r = _relearn(probe, '/bearing_health/relearn')
+        assert r.success and r.message == ('forgot the baseline of 1500 rpm; learning from the '
+                                           'next window'), r.message
+        assert send(7.0, 'learning'), verdicts()
+        assert 'forgot the baseline of 1500 rpm' in node.output()
+        r = _relearn(probe, '/bearing_health/relearn_all')
+        assert r.success and r.message.startswith('forgot the baseline of every speed'), r.message
+    finally:
+        node.stop()
+        probe.close()
+    probe = Probe(domain)
+    node = _start(domain, tmp_path / 'thesis')
+    try:
+        assert node.wait_for_output('mode relative', timeout=30), node.output()
+        r = _relearn(probe, '/bearing_health/relearn')
+        assert not r.success and r.message == ('relearning is served in threshold_mode '
+                                               'baseline; this node runs relative'), r.message
+    finally:
+        node.stop()
+        probe.close()

@@ -223,13 +223,17 @@ def test_the_settled_signature_notice_is_held_like_a_level():
     assert VerdictEngine.from_dict(legacy).notice is False
 
 
-def test_an_unseen_speed_keeps_a_shown_warning_and_is_not_a_recovery():
+def test_an_unseen_speed_keeps_a_shown_warning_and_is_not_learned_from_the_fault():
     rng = np.random.default_rng(37)
     e = _engine(rng, clear_windows=2)
     _feed(e, rng, [3, 3])
-    out = [e.update(_w(rng), 2000.0 + 10 * i, 10.0, 1500.0) for i in range(4)]
-    assert [r.raw for r in out] == [Verdict.BASELINE_SHIFT] * 4
+    # far more windows than a bin needs (learn_s 0, min_windows 20), all of the fault
+    out = [e.update(_w(rng, 3.0), 2000.0 + 10 * i, 10.0, 1500.0) for i in range(30)]
+    assert {r.raw for r in out} == {Verdict.BASELINE_SHIFT}
     assert all(r.verdict is Verdict.DAMAGE and r.level is Level.ERROR for r in out)
-    assert describe(out[0]).startswith('damage: held: this window baseline_shift; '
-                                       'speed not learned')
-    assert e.history[-2:] == (2, 2) and out[-1].returns_to_normal == 0
+    assert describe(out[-1]).startswith('damage: held: this window baseline_shift; '
+                                        'speed not learned; not learned in damage')
+    assert e.baseline.find(1500.0) is None and out[-1].returns_to_normal == 0
+    e.relearn(1500.0)
+    assert e.update(_w(rng), 3000.0, 10.0, 1500.0).verdict is Verdict.BASELINE_SHIFT
+    assert e.baseline.find(1500.0) is not None     # relearning accepts the new speed

@@ -118,7 +118,9 @@ class VerdictEngine:
         sensor_problem = sensor_problem or status_problem(indices)
         # A bearing shown in Warning or Damage is not learned as a new speed's healthy
         # signature: the new bin would take the fault for health and soon say Normal.
-        frozen = self.severity > 0 and not self.baseline.status(speed_rpm).learned
+        # (The first bin still learns: zone-D windows during it are only left out.)
+        st = self.baseline.status(speed_rpm)
+        frozen = self.severity > 0 and st.new_bin and not st.learned
         if not sensor_problem and not self._zone_d(indices) and not frozen:
             self.baseline = self.baseline.update(indices, t, window_s, speed_rpm)
         raw = decide(self.baseline.status(speed_rpm), indices, self.config.decision,

@@ -80,6 +80,19 @@ def test_zone_d_windows_are_not_learned():
     assert e.baseline.bins == ()
 
 
+def test_zone_d_at_start_up_does_not_stop_the_first_baseline_from_learning():
+    rng = np.random.default_rng(27)
+    e = VerdictEngine(VerdictEngineConfig(baseline=BaselineConfig(learn_s=0.0, min_windows=4)))
+    for i in range(2):
+        w = _w(rng)
+        w['iso_zone'] = 4.0
+        r = e.update(w, 10.0 * (i + 1), 10.0, 1800.0)
+    assert r.verdict is Verdict.DAMAGE
+    for i in range(2, 8):
+        e.update(_w(rng), 10.0 * (i + 1), 10.0, 1800.0)
+    assert e.baseline.status(1800.0).learned
+
+
 def test_state_round_trip_keeps_the_hysteresis():
     rng = np.random.default_rng(25)
     e = _engine(rng)

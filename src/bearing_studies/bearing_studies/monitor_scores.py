@@ -101,7 +101,6 @@ class CwruFeatures:
     healthy_rpm: float
     records: dict                # name -> RecordWindows
     skipped: tuple = ()          # (file name, why)
-    sensor: str = 'drive_end'
 
 
 @dataclass(frozen=True)
@@ -124,7 +123,6 @@ class FemtoFeatures:
     rows: tuple
     rpm: float
     burst_s: float
-    axis: str = 'horizontal'
 
 
 def record_name(path):
@@ -193,7 +191,7 @@ def cwru_features(datasets, healthy=CWRU_HEALTHY, sensor='drive_end'):
             window_indices(y[j * n:(j + 1) * n], CWRU_FS, rec.speed_rpm, CWRU_BEARING)
             for j in range(y.size // n)), rec.position, rec.speed_nominal)
     return CwruFeatures(tuple(s / CWRU_FS for s in starts), rows, base.speed_rpm, records,
-                        tuple(skipped), sensor)
+                        tuple(skipped))
 
 
 def femto_features(datasets, runs=None, axis='horizontal'):
@@ -211,7 +209,7 @@ def femto_features(datasets, runs=None, axis='horizontal'):
         rows = tuple(window_indices(run.acc[k, :, c], run.fs, run.speed_rpm, femto_orders())
                      for k in range(run.acc.shape[0]))
         out[name] = FemtoFeatures(tuple(map(float, t)), rows, float(run.speed_rpm),
-                                  run.acc.shape[1] / run.fs, axis)
+                                  run.acc.shape[1] / run.fs)
     return out
 
 

@@ -125,7 +125,8 @@ def test_a_run_shorter_than_its_learning_period_is_scored_as_learning_throughout
     assert r['last'] is ms.Verdict.LEARNING
     assert '| Bearing3_9 | 0.03 h | – |' in ms.markdown(None, {'Bearing3_9': r})
     v = ms.femto_features(tmp_path, axis='vertical')['Bearing3_9']
-    assert v.axis == 'vertical' and len(v.rows) == 12
+    acc = np.load(femto / 'Bearing3_9.npz')['acc'][:, :, 1].astype(float) * 9.80665
+    assert [r['rms'] for r in v.rows] == pytest.approx(np.sqrt((acc ** 2).mean(axis=1)))
     assert '## PRONOSTIA, vertical axis' in ms.markdown(None, {}, femto_axis='vertical')
 
 

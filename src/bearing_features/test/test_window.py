@@ -95,7 +95,8 @@ def test_bad_values_never_reach_an_ok_window(fs, seed, cuts, where, kind):
     elif kind == 'flat':
         n = int(0.2 * fs)
         i = min(i, int(2 * fs) - n)
-        x[i:i + n] = x[i]
+        # stuck mid-range: stuck at the window's peak is a rail (next test)
+        x[i:i + n] = np.median(x[int(fs):int(2 * fs)])
     else:
         big = 3.0 * np.max(np.abs(x))
         i = min(i, int(2 * fs) - 12)
@@ -108,6 +109,20 @@ def test_bad_values_never_reach_an_ok_window(fs, seed, cuts, where, kind):
                 'clip': WindowStatus.CLIPPED}[kind]
     assert wins[1].status == expected
     assert wins[1].status_duration_s > 0
+
+
+def test_a_sensor_stuck_at_the_windows_peak_is_clipped_and_flat():
+    # found by the test above: a run at the window's largest magnitude is what a clipped
+    # sensor gives, so CLIPPED is reported first and FLATLINE is listed with it
+    fs = 200.0
+    t, x = _clean(fs, 3.0, seed=494)
+    second = slice(int(fs), int(2 * fs))
+    i = int(fs) + int(np.argmax(np.abs(x[second])))
+    i = min(i, int(2 * fs) - 40)
+    x[i:i + 40] = np.max(np.abs(x[second]))
+    wins = _push_split(WindowAssembler(WindowConfig(window_s=1.0, min_samples=16)), t, x, [])
+    assert wins[1].status == WindowStatus.CLIPPED
+    assert set(wins[1].problems) == {WindowStatus.CLIPPED, WindowStatus.FLATLINE}
 
 
 @SETTINGS

@@ -93,6 +93,12 @@ def test_looping_bag_on_sim_time_restarts_windows_and_a_stopped_clock_gives_stal
     assert stale_after < 30
 
 
+# Known intermittent: failed once (fresh-clone CI, 2026-12-25: the feature node was reading
+# samples, the monitor had fewer than 2 index vectors after 60 s; the player's output was not
+# kept), passed in 9 runs since, 6 of them beside a busy core. The failure message now says
+# what the player and the monitor saw; the rerun stays until the cause is known, and a rerun
+# must pass every assertion in full.
+@pytest.mark.flaky(reruns=1)
 @pytest.mark.skipif(not (BAGS / 'healthy' / 'metadata.yaml').exists(),
                     reason='fixture bags missing: run python tools/make_fixtures.py')
 def test_a_bag_played_at_ten_times_its_rate_loses_nothing():
@@ -105,8 +111,10 @@ def test_a_bag_played_at_ten_times_its_rate_loses_nothing():
     with Pipeline() as p:
         p.start('features', {'window_s': 10.0})
         assert p.nodes['features'].wait_for_output('waiting for', 90), p.logs()
-        p.play(BAGS / 'healthy', '--rate', '10', '--topics', 'bearing/accel')
-        assert p.monitor.wait_for(lambda s: len(s.indices) >= 2, 60), p.logs()
+        played = p.play(BAGS / 'healthy', '--rate', '10', '--topics', 'bearing/accel')
+        assert p.monitor.wait_for(lambda s: len(s.indices) >= 2, 60), (
+            f'{len(p.monitor.seen.indices)} index vectors seen\n--- player ---\n'
+            f'{played[-1500:]}\n{p.logs()}')
         p.nodes['features'].stop()
         log = p.nodes['features'].output()
         indices = list(p.monitor.seen.indices)

@@ -99,9 +99,8 @@ def _cases(goal, names, data='cwru'):
     for sensor in SENSORS[data]:
         for n in names:
             reason = SHORT.get((goal, n, sensor))
-            out.append(pytest.param(sensor, n, id=f'{sensor}-{n}', marks=pytest.mark.xfail(
-                strict=True, reason=reason)) if reason else pytest.param(
-                    sensor, n, id=f'{sensor}-{n}'))
+            marks = pytest.mark.xfail(strict=True, reason=reason) if reason else ()
+            out.append(pytest.param(sensor, n, id=f'{sensor}-{n}', marks=marks))
     return out
 
 
